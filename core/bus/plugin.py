@@ -1,0 +1,205 @@
+"""Plugin protocol: what a bus participant or observer declares and implements."""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from enum import StrEnum
+from pathlib import Path
+from typing import Any, ClassVar
+
+import numpy as np
+
+from vortexhub.core.bus.signal import Signal
+from vortexhub.core.bus.status import Status
+
+
+class Role(StrEnum):
+    """A participant computes outputs and advances time; an observer only watches."""
+
+    PARTICIPANT = "participant"
+    OBSERVER = "observer"
+
+
+@dataclass
+class PluginSpec:
+    """What a plugin reads and writes, declared before anything runs.
+
+    Parameters
+    ----------
+    inputs, outputs : list of Signal
+        Signals read and written.
+    feedthrough : bool or dict
+        Per output name: True if the output at t_k depends on the inputs at t_k. A single bool
+        applies to every output. Outputs missing from the dict count as feedthrough (the
+        conservative choice).
+    period : int
+        Run every ``period`` base ticks (zero-order hold in between); the scenario may override.
+    role : Role
+        Participant or observer.
+    observe_all : bool
+        Observers only: see every signal on the bus (the logger), not just ``inputs``.
+    doc : str
+        One line saying what the plugin does.
+    """
+
+    inputs: list[Signal] = field(default_factory=list)
+    outputs: list[Signal] = field(default_factory=list)
+    feedthrough: bool | dict[str, bool] = True
+    period: int = 1
+    role: Role = Role.PARTICIPANT
+    observe_all: bool = False
+    doc: str = ""
+
+    def is_feedthrough(self, output: str) -> bool:
+        """Whether ``output`` depends on the inputs at the same instant."""
+        if isinstance(self.feedthrough, bool):
+            return self.feedthrough
+        return self.feedthrough.get(output, True)
+
+    @property
+    def any_feedthrough(self) -> bool:
+        """Whether any output depends on the inputs at the same instant."""
+        return any(self.is_feedthrough(s.name) for s in self.outputs)
+
+
+@dataclass
+class SetupContext:
+    """What a plugin gets at setup: the run's clock, folder, config and the signal catalogue.
+
+    Attributes
+    ----------
+    dt_ns : int
+        Base time step [ns].
+    steps : int
+        Number of base steps of the run.
+    run_dir : Path or None
+        Run folder (None in tests that write nothing).
+    scenario : dict
+        The resolved scenario config.
+    signals : Mapping[str, Signal]
+        Every output on the bus, by name (plus ``bus/health/<plugin>``).
+    shared : dict
+        Objects that plugins publish for each other at setup (e.g. ``shared["vehicle"]``).
+    log : logging.Logger
+        Logger of this plugin.
+    case : str
+        Case name of the run.
+    period : int
+        This plugin's effective period [base ticks].
+    """
+
+    dt_ns: int
+    steps: int
+    run_dir: Path | None = None
+    scenario: dict = field(default_factory=dict)
+    signals: Mapping[str, Signal] = field(default_factory=dict)
+    shared: dict = field(default_factory=dict)
+    log: logging.Logger = field(default_factory=lambda: logging.getLogger("vortexhub"))
+    case: str = ""
+    period: int = 1
+
+
+@dataclass(frozen=True)
+class Snapshot:
+    """Read-only view of the bus after every output of a tick has been computed.
+
+    Attributes
+    ----------
+    tick : int
+        Base tick k.
+    t_ns : int
+        Simulation time t_k [ns].
+    values : Mapping[str, np.ndarray]
+        Every signal's current value (read-only arrays).
+    signals : Mapping[str, Signal]
+        Signal declarations by name.
+    health : Mapping[str, Status]
+        Status of every plugin at this tick.
+    """
+
+    tick: int
+    t_ns: int
+    values: Mapping[str, np.ndarray]
+    signals: Mapping[str, Signal]
+    health: Mapping[str, Status]
+
+    @property
+    def t_s(self) -> float:
+        """Simulation time [s]."""
+        return self.t_ns / 1e9
+
+
+class Plugin:
+    """Base class of every bus participant.
+
+    Subclasses set ``Config`` (a pydantic model of their ``config:`` block) and implement
+    ``spec`` and the lifecycle methods they need; the defaults do nothing.
+
+    Parameters
+    ----------
+    name : str
+        Instance name (the key under ``plugins:`` in the scenario).
+    config : pydantic.BaseModel or None
+        Validated config; ``None`` gives the defaults of ``Config``.
+    """
+
+    Config: ClassVar[Any] = None
+
+    def __init__(self, name: str, config: Any = None):
+        self.name = name
+        if config is None and self.Config is not None:
+            config = self.Config()
+        elif isinstance(config, Mapping) and self.Config is not None:
+            config = self.Config.model_validate(dict(config))
+        self.config = config
+        self.message = ""
+
+    def spec(self) -> PluginSpec:
+        """Declare inputs, outputs, feedthrough and role (pure)."""
+        raise NotImplementedError
+
+    def setup(self, ctx: SetupContext) -> None:
+        """Allocate resources; ``ctx`` gives the clock, run folder and signal catalogue."""
+
+    def initialize(self, t_ns: int) -> None:
+        """Set the state at the start time."""
+
+    def set_inputs(self, inputs: Mapping[str, np.ndarray]) -> None:
+        """Receive input values for the current tick (may be called twice; idempotent)."""
+
+    def get_outputs(self) -> Mapping[str, Any]:
+        """Return output values at the current time, without advancing time."""
+        return {}
+
+    def do_step(self, t_ns: int, dt_ns: int) -> Status | None:
+        """Advance from ``t_ns`` to ``t_ns + dt_ns``; may return ``Status.TERMINATE``."""
+        return None
+
+    def finalize(self, reason: str) -> None:
+        """Release resources; always called, in reverse order, whatever happened."""
+
+    def summary(self) -> dict[str, float]:
+        """Figures of the case for ``summary.json`` (flat dict)."""
+        return {}
+
+    def checkpoint(self) -> Any:
+        """Return a copy of the evolving state (optional)."""
+        raise NotImplementedError(f"{type(self).__name__} does not support checkpoints")
+
+    def restore(self, state: Any) -> None:
+        """Restore a state returned by ``checkpoint`` (optional)."""
+        raise NotImplementedError(f"{type(self).__name__} does not support checkpoints")
+
+    @classmethod
+    def doc_line(cls) -> str:
+        """First line of the class docstring."""
+        return (cls.__doc__ or "").strip().splitlines()[0] if cls.__doc__ else ""
+
+
+class Observer(Plugin):
+    """Base class of observers: they see a read-only snapshot of every tick."""
+
+    def observe(self, snap: Snapshot) -> None:
+        """Look at the bus after all outputs of a tick (must not change anything)."""
