@@ -1,0 +1,262 @@
+"""The ``mcap`` observer: every bus signal, the particle field and the vehicle in one MCAP file.
+
+What is written (layouts and the viewer frame: ``vortexhub.plugins.mcap.codec``; channels and
+metadata: ``docs/mcap.md``):
+
+- one JSON channel per signal (topic ``/<signal>``; unit, frame, shape, dtype, layout in the
+  channel metadata), log and publish times = simulation time [ns];
+- ``/bus/health/<plugin>`` every tick, and again at the failing tick if a plugin fails;
+- ``/aero/particles`` as ``foxglove.PointCloud`` every ``particles_every`` ticks;
+- ``/aero/lifting_lines_N`` as ``foxglove.SceneUpdate`` and ``/tf`` (world -> vehicle) as
+  ``foxglove.FrameTransform`` every ``geometry_every`` ticks, in the z-up viewer frame;
+- metadata ``vortexhub.run`` (clock, case), ``vortexhub.scenario`` (resolved config, also the
+  attachment ``scenario.json``); at finalize ``vortexhub.summary`` (+ ``summary.json``, given
+  by the runner through :meth:`McapLogger.attach_summary`) and ``vortexhub.status`` (final
+  statuses, reason, health transitions with their ticks).
+
+Failure policy: ``finalize`` always closes the file with its summary section, whatever the
+run's outcome; chunks of ``chunk_size`` bytes (and every ``flush_every`` ticks, if set) go to the
+OS as soon as they are complete, so a killed process leaves every complete chunk readable.
+"""
+
+from __future__ import annotations
+
+import fnmatch
+import json
+from dataclasses import dataclass
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+from vortexhub.core.bus.plugin import Observer, PluginSpec, Role, SetupContext, Snapshot
+from vortexhub.core.bus.signal import Signal
+from vortexhub.core.bus.status import Status
+from vortexhub.plugins.mcap import codec
+from vortexhub.plugins.mcap.foxglove import SCHEMAS
+
+TF_TOPIC = "/tf"
+POSITION, ATTITUDE = "vehicle/position_N", "vehicle/q_NB"
+
+
+class McapLogConfig(BaseModel):
+    """``plugins.log.config``: what the logger writes and how often.
+
+    Patterns are shell globs on signal names (``aero/*``, ``*/cl_span``); ``*`` spans slashes.
+    """
+
+    model_config = ConfigDict(extra="forbid")
+
+    file: str = Field("run.mcap", description="file name, relative to the run folder")
+    include: list[str] = Field(default_factory=lambda: ["*"],
+                               description="signals to log (globs)")
+    exclude: list[str] = Field(default_factory=list,
+                               description="signals not to log (globs, applied after include)")
+    every: dict[str, Annotated[int, Field(ge=1)]] = Field(default_factory=dict,
+                                  description="glob -> log every N ticks (first match wins)")
+    particles_every: int | None = Field(
+        None, ge=1, description="ticks between particle clouds (default: the scenario's "
+        "run.output.particles_every, the rate the engine publishes them, else 10)")
+    geometry_every: int = Field(1, ge=1, description="ticks between /tf and lifting lines")
+    transforms: bool = Field(True, description="write /tf from vehicle/position_N, q_NB")
+    compression: Literal["zstd", "lz4", "none"] = "zstd"
+    chunk_size: int = Field(64 * 1024, ge=1024, description="uncompressed chunk size [bytes]")
+    flush_every: int = Field(0, ge=0, description="also close a chunk every N ticks (0: off)")
+
+
+@dataclass
+class _Channel:
+    name: str
+    cid: int
+    every: int
+    kind: str  # json | health | particles | lines
+    encode: Any = None
+
+
+class McapLogger(Observer):
+    """Log every bus signal, the particle field and the vehicle to ``run.mcap``."""
+
+    Config = McapLogConfig
+
+    def __init__(self, name: str = "log", config: Any = None):
+        super().__init__(name, config)
+        self.path: Path | None = None
+        self._w = None
+        self._channels: list[_Channel] = []
+        self._tf_cid: int | None = None
+        self._summary: dict | None = None
+        self._last_tick: int | None = None
+        self._last_t_ns = 0
+        self._health: dict[str, int] = {}
+        self._events: list[dict] = []
+        self._ticks_seen = 0
+        self._particles_every = 10
+
+    def spec(self) -> PluginSpec:
+        return PluginSpec(role=Role.OBSERVER, observe_all=True,
+                          doc="MCAP log of every signal, the particle field and the vehicle")
+
+    # ------------------------------------------------------------------ setup
+    def setup(self, ctx: SetupContext) -> None:
+        from vortexhub.adapters.mcap import McapWriter
+
+        cfg = self.config
+        path = Path(cfg.file)
+        if not path.is_absolute():
+            if ctx.run_dir is None:
+                raise ValueError(f"plugin '{self.name}' (mcap): no run folder to write "
+                                 f"'{cfg.file}' into; give config.file as an absolute path")
+            path = Path(ctx.run_dir) / path
+        path.parent.mkdir(parents=True, exist_ok=True)
+        self.path = path
+        output = (ctx.scenario.get("run") or {}).get("output") or {}
+        self._particles_every = int(cfg.particles_every or output.get("particles_every") or 10)
+        self._w = McapWriter(path, chunk_size=cfg.chunk_size, compression=cfg.compression)
+        self._write_run_metadata(ctx)
+        used: set[str] = set()
+        for sig in ctx.signals.values():
+            if not self._selected(sig.name, used):
+                continue
+            self._add_signal_channel(sig, ctx)
+        if cfg.transforms and POSITION in ctx.signals and ATTITUDE in ctx.signals:
+            sid = self._w.add_schema("foxglove.FrameTransform", SCHEMAS["foxglove.FrameTransform"])
+            self._tf_cid = self._w.add_channel(TF_TOPIC, sid, {
+                "layout": "frame_transform", "derived_from": f"{POSITION},{ATTITUDE}",
+                "view_frame": codec.VIEW_FRAME_DOC,
+                "child_frame": "vehicle: FLU, x_F = x_B, y_F = -y_B, z_F = -z_B",
+                "every": str(cfg.geometry_every)})
+        for pattern in [*cfg.include, *cfg.exclude, *cfg.every]:
+            if pattern not in used:
+                ctx.log.warning("mcap logger: pattern '%s' matches no signal", pattern)
+
+    def _selected(self, name: str, used: set[str]) -> bool:
+        cfg = self.config
+        inc = [p for p in cfg.include if fnmatch.fnmatchcase(name, p)]
+        exc = [p for p in cfg.exclude if fnmatch.fnmatchcase(name, p)]
+        used.update(inc, exc)
+        for p in cfg.every:
+            if fnmatch.fnmatchcase(name, p):
+                used.add(p)
+        return bool(inc) and not exc
+
+    def _every(self, name: str) -> int:
+        for pattern, n in self.config.every.items():
+            if fnmatch.fnmatchcase(name, pattern):
+                return int(n)
+        if name == codec.PARTICLES:
+            return self._particles_every
+        if name == codec.LIFTING_LINES:
+            return self.config.geometry_every
+        return 1
+
+    def _add_signal_channel(self, sig: Signal, ctx: SetupContext) -> None:
+        kind_of_dtype = np.dtype(sig.dtype).kind
+        if kind_of_dtype not in "biuf":
+            ctx.log.warning("mcap logger: signal '%s' has dtype %s, not logged", sig.name,
+                            sig.dtype)
+            return
+        meta = {"signal": sig.name, "unit": sig.unit, "frame": sig.frame or "",
+                "shape": json.dumps(list(sig.shape)), "dtype": sig.dtype, "doc": sig.doc,
+                "every": str(self._every(sig.name)), "dt_ns": str(ctx.dt_ns)}
+        topic = codec.topic_of(sig.name)
+        if sig.name == codec.PARTICLES:
+            sid = self._w.add_schema("foxglove.PointCloud", SCHEMAS["foxglove.PointCloud"])
+            meta.update(layout="pointcloud", view_frame=codec.VIEW_FRAME_DOC,
+                        columns="x,y,z,gamma_x,gamma_y,gamma_z,sigma",
+                        fields=",".join(codec.PARTICLE_FIELDS))
+            kind = "particles"
+        elif sig.name == codec.LIFTING_LINES:
+            sid = self._w.add_schema("foxglove.SceneUpdate", SCHEMAS["foxglove.SceneUpdate"])
+            meta.update(layout="scene_lines", view_frame=codec.VIEW_FRAME_DOC)
+            kind = "lines"
+        else:
+            layout = codec.layout_of(sig.name, sig.shape, sig.frame)
+            sid = self._w.add_schema(codec.schema_name(sig.name, sig.shape, sig.frame),
+                                     codec.json_schema(sig.name, sig.shape, sig.frame))
+            meta["layout"] = layout
+            if layout == "fields":
+                meta["fields"] = ",".join(codec.field_names(sig.name, sig.shape, sig.frame))
+            kind = "health" if layout == "health" else "json"
+        cid = self._w.add_channel(topic, sid, meta)
+        self._channels.append(_Channel(sig.name, cid, self._every(sig.name), kind,
+                                       codec.make_serializer(sig.name, sig.shape, sig.dtype,
+                                                             sig.frame)))
+
+    def _write_run_metadata(self, ctx: SetupContext) -> None:
+        from vortexhub import __version__
+
+        self._w.add_metadata("vortexhub.run", {
+            "case": ctx.case, "dt_ns": str(ctx.dt_ns), "steps": str(ctx.steps),
+            "vortexhub_version": __version__, "time": "simulation clock [ns] from t = 0",
+            "started_utc": datetime.now(UTC).isoformat(timespec="seconds"),
+            "view_frame": codec.VIEW_FRAME_DOC})
+        scenario = json.dumps(ctx.scenario, default=str, indent=1)
+        self._w.add_metadata("vortexhub.scenario", {"json": scenario})
+        self._w.add_attachment("scenario.json", scenario.encode())
+
+    # ------------------------------------------------------------------ per tick
+    def observe(self, snap: Snapshot) -> None:
+        w, k, t = self._w, snap.tick, snap.t_ns
+        repeat = k == self._last_tick  # the bus re-observes a failing tick: health only
+        values = snap.values
+        for ch in self._channels:
+            if (repeat and ch.kind != "health") or k % ch.every:
+                continue
+            v = values.get(ch.name)
+            if v is None:
+                continue
+            if ch.kind == "particles":
+                w.write_json(ch.cid, t, codec.point_cloud(t, v))
+            elif ch.kind == "lines":
+                w.write_json(ch.cid, t, codec.scene_lines(t, v))
+            else:
+                w.write(ch.cid, t, ch.encode(v))
+        if (self._tf_cid is not None and not repeat and k % self.config.geometry_every == 0
+                and POSITION in values and ATTITUDE in values):
+            w.write_json(self._tf_cid, t,
+                         codec.frame_transform(t, values[POSITION], values[ATTITUDE]))
+        for plugin, st in snap.health.items():
+            st = int(st)
+            if self._health.get(plugin, 0) != st:
+                self._events.append({"plugin": plugin, "status": Status(st).name, "tick": k,
+                                     "t_s": t / 1e9})
+            self._health[plugin] = st
+        self._last_tick, self._last_t_ns = k, t
+        if not repeat:
+            self._ticks_seen += 1
+            if self.config.flush_every and self._ticks_seen % self.config.flush_every == 0:
+                w.flush()
+
+    # ------------------------------------------------------------------ end of run
+    def attach_summary(self, summary: dict) -> None:
+        """Store the run's summary (``summary.json``) to be written at finalize (runner hook)."""
+        self._summary = dict(summary)
+
+    def finalize(self, reason: str) -> None:
+        """Write the summary and final status, then close the file, whatever happened."""
+        if self._w is None:
+            return
+        try:
+            worst = max(self._health.values(), default=0)
+            told = str((self._summary or {}).get("status", ""))
+            if told in Status.__members__:  # the runner's verdict (e.g. FAILED if interrupted)
+                worst = max(worst, int(Status[told]))
+            if reason.startswith("failed") or reason == "interrupted":
+                worst = max(worst, int(Status.FAILED))
+            self._w.add_metadata("vortexhub.status", {
+                "status": Status(worst).name, "reason": reason,
+                "last_tick": "" if self._last_tick is None else str(self._last_tick),
+                "t_last_s": repr(self._last_t_ns / 1e9),
+                "health": json.dumps({p: Status(s).name for p, s in self._health.items()}),
+                "events": json.dumps(self._events),
+                "finalized_utc": datetime.now(UTC).isoformat(timespec="seconds")})
+            if self._summary is not None:
+                text = json.dumps(self._summary, default=str, indent=1)
+                self._w.add_metadata("vortexhub.summary", {
+                    str(k): json.dumps(v, default=str) for k, v in self._summary.items()})
+                self._w.add_attachment("summary.json", text.encode(),
+                                       log_time_ns=self._last_t_ns)
+        finally:
+            self._w.close()

@@ -1,0 +1,1 @@
+"""Replay of recorded signals from an MCAP log onto the bus."""
