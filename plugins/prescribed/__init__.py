@@ -1,0 +1,1 @@
+"""The prescribed-maneuver plugin: vehicle state and tilt angles from functions of time."""

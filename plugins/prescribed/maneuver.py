@@ -1,0 +1,251 @@
+"""The ``prescribed`` plugin: vehicle state and control angles as functions of time.
+
+This is FLOWUnsteady's ``KinematicManeuver``: nothing reacts to loads, the vehicle follows the
+functions given in the scenario::
+
+    plugins:
+      kin:
+        use: prescribed
+        config:
+          velocity_N: [49.7, 0.0, 0.0]          # [m/s] N, E, D; or position_N: [...] [m]
+          position_N0: [0.0, 0.0, 0.0]          # [m] start point (velocity mode only)
+          pitch: {type: sine, amplitude: 1.4deg, omega: 157, offset: 4.2deg}    # [rad]
+          roll: 0.0                             # [rad]   (3-2-1 Euler angles)
+          yaw: 0.0                              # [rad]
+          pivot_B: [0.0, 0.0, 0.0]              # [m] point the attitude turns about
+          tilt: {elevator: "2deg*sin(157*t)"}   # -> vehicle/tilt/elevator [rad]
+          signals:                              # any other prescribed scalar
+            ctrl/rpm_front: {function: 5400, unit: 1/min}
+
+Each entry is a time function of :mod:`vortexhub.core.kinematics.timefunc` (a number, an
+expression string, or a ``{type: ...}`` block).
+
+Position integration (velocity mode): ``position_N(t_k+1) = position_N(t_k) + ∫ v_N dt`` over
+the step, with each function's analytic integral (exact for constant, linear, ramp, sine,
+table and step; expressions use 5-point Gauss-Legendre per step, error O(dt^10)), so the
+position is consistent with ``v_N`` to round-off whatever ``dt``. Position mode evaluates the
+functions and takes ``v_N`` as their exact (forward-mode) derivative.
+
+Attitude: ``euler = [roll, pitch, yaw](t)``, ``q_NB = quat_from_euler(euler)`` and
+``omega_B = omega_B_from_euler_rates(euler, d euler/dt)`` with the exact rates, so
+``q_dot = 1/2 q_NB ⊗ (0, omega_B)`` holds at every instant.
+
+Pivot: the translation functions move the point ``pivot_B`` (body coordinates of the point the
+vehicle turns about, e.g. the nose of a wing pitching about it; default the reference point,
+the B origin). The published state is that of the reference point:
+``position_N = pivot_N - C_NB @ pivot_B`` and ``v_N = v_pivot_N - C_NB @ (omega_B x pivot_B)``,
+both exact.
+
+No inputs, so no output is feedthrough; outputs at ``t_k`` are the functions at ``t_k``.
+"""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+from vortexhub.core.bus import Plugin, PluginSpec, SetupContext, Signal
+from vortexhub.core.bus.time import to_s
+from vortexhub.core.kinematics.frames import (
+    omega_B_from_euler_rates,
+    quat_from_euler,
+    rotate_B_to_N,
+)
+from vortexhub.core.kinematics.timefunc import Quantity, TimeFunction, time_function
+
+_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_\-]*$")
+_SIGNAL = re.compile(r"^[A-Za-z_][\w\-]*(/[A-Za-z_][\w\-]*)+$")
+_RESERVED = ("vehicle/position_N", "vehicle/q_NB", "vehicle/euler", "vehicle/v_N",
+             "vehicle/omega_B")
+
+Vector3 = tuple[TimeFunction, TimeFunction, TimeFunction]
+
+
+def _zero():
+    return time_function(0.0)
+
+
+class PrescribedSignal(BaseModel):
+    """An extra scalar signal published from a time function."""
+
+    model_config = ConfigDict(extra="forbid")
+    function: TimeFunction
+    unit: str = "1"
+    doc: str = ""
+
+
+class PrescribedConfig(BaseModel):
+    """``config:`` block of the ``prescribed`` plugin (see the module docstring)."""
+
+    model_config = ConfigDict(extra="forbid")
+    velocity_N: Vector3 | None = None
+    position_N: Vector3 | None = None
+    position_N0: tuple[Quantity, Quantity, Quantity] | None = None
+    pivot_B: tuple[Quantity, Quantity, Quantity] = (0.0, 0.0, 0.0)
+    roll: TimeFunction = Field(default_factory=_zero)
+    pitch: TimeFunction = Field(default_factory=_zero)
+    yaw: TimeFunction = Field(default_factory=_zero)
+    tilt: dict[str, TimeFunction] = Field(default_factory=dict)
+    signals: dict[str, PrescribedSignal] = Field(default_factory=dict)
+
+    @model_validator(mode="after")
+    def _one_translation(self):
+        if self.velocity_N is not None and self.position_N is not None:
+            raise ValueError("give either 'velocity_N' or 'position_N', not both")
+        if self.position_N is not None and self.position_N0 is not None:
+            raise ValueError("'position_N0' applies to 'velocity_N' only; "
+                             "'position_N' functions already fix the position")
+        return self
+
+    @field_validator("tilt")
+    @classmethod
+    def _tilt_names(cls, v):
+        for name in v:
+            if not _NAME.match(name):
+                raise ValueError(f"tilt system name {name!r}: expected letters, digits, '_' "
+                                 "or '-' (it becomes the signal vehicle/tilt/<name>)")
+        return v
+
+    @field_validator("signals")
+    @classmethod
+    def _signal_names(cls, v):
+        for name in v:
+            if not _SIGNAL.match(name):
+                raise ValueError(f"signal name {name!r}: expected 'group/quantity'")
+            if name in _RESERVED or name.startswith("vehicle/tilt/"):
+                raise ValueError(f"signal name {name!r} is published by the plugin itself; "
+                                 "use the dedicated key")
+        return v
+
+
+class PrescribedManeuver(Plugin):
+    """Vehicle state (position, attitude, velocity, body rates) and tilt angles from time
+    functions (FLOWUnsteady's KinematicManeuver)."""
+
+    Config = PrescribedConfig
+
+    def spec(self) -> PluginSpec:
+        """Outputs only; their start values are the state at t = 0 (what a delayed edge sees
+        before the first output)."""
+        c = self.config
+        with np.errstate(all="ignore"):
+            s0 = self._state(0.0, np.array(self._position_start(), dtype=float))
+        outs = [
+            Signal("vehicle/position_N", "m", (3,), frame="N", start=s0["vehicle/position_N"],
+                   doc="position of the reference point, NED"),
+            Signal("vehicle/q_NB", "1", (4,), start=s0["vehicle/q_NB"],
+                   doc="attitude quaternion, scalar first, rotates B vectors into N"),
+            Signal("vehicle/euler", "rad", (3,), start=s0["vehicle/euler"],
+                   doc="roll, pitch, yaw (3-2-1)"),
+            Signal("vehicle/v_N", "m/s", (3,), frame="N", start=s0["vehicle/v_N"],
+                   doc="velocity of the reference point"),
+            Signal("vehicle/omega_B", "rad/s", (3,), frame="B", start=s0["vehicle/omega_B"],
+                   doc="body rates p, q, r"),
+        ]
+        outs += [Signal(f"vehicle/tilt/{name}", "rad", (), start=s0[f"vehicle/tilt/{name}"],
+                        doc=f"tilt angle of {name}") for name in c.tilt]
+        outs += [Signal(name, sig.unit, (), start=s0[name], doc=sig.doc)
+                 for name, sig in c.signals.items()]
+        return PluginSpec(outputs=outs, feedthrough=False, doc=self.doc_line())
+
+    # ---------------------------------------------------------------------------- lifecycle
+
+    def _position_start(self) -> list[float]:
+        p0 = self.config.position_N0
+        return [0.0, 0.0, 0.0] if p0 is None else [float(x) for x in p0]
+
+    def _functions(self):
+        c = self.config
+        named = []
+        for key in ("velocity_N", "position_N"):
+            vec = getattr(c, key)
+            if vec is not None:
+                named += [(f"{key}[{i}]", f) for i, f in enumerate(vec)]
+        named += [(k, getattr(c, k)) for k in ("roll", "pitch", "yaw")]
+        named += [(f"tilt.{k}", f) for k, f in c.tilt.items()]
+        named += [(f"signals.{k}.function", s.function) for k, s in c.signals.items()]
+        return named
+
+    def setup(self, ctx: SetupContext) -> None:
+        """Evaluate every function (and its rate) on the run's time grid before the first
+        step, so an expression that is undefined somewhere (``sqrt(1 - t)`` past t = 1) is
+        reported now, naming its key and the first bad time."""
+        t = np.arange(ctx.steps + 1) * to_s(ctx.dt_ns)
+        problems = []
+        with np.errstate(all="ignore"):
+            for key, f in self._functions():
+                for what, vals in (("value", f.value(t)), ("rate", f.derivative(t))):
+                    vals = np.broadcast_to(vals, t.shape)
+                    bad = ~np.isfinite(vals)
+                    if bad.any():
+                        i = int(np.argmax(bad))
+                        problems.append(f"{key}: {what} is {float(vals[i])} at t = {t[i]:.6g} s")
+                        break
+        if problems:
+            raise ValueError(f"plugin '{self.name}' config: " + "; ".join(problems))
+
+    def initialize(self, t_ns: int) -> None:
+        self._t_ns = int(t_ns)
+        if self.config.position_N is None:
+            self._position_N = np.array(self._position_start(), dtype=float)
+
+    def get_outputs(self):
+        pos = None if self.config.position_N is not None else self._position_N
+        return self._state(to_s(self._t_ns), pos)
+
+    def _state(self, t: float, pivot_N: np.ndarray | None) -> dict[str, np.ndarray]:
+        """Every output at time ``t`` [s]; ``pivot_N`` is the integrated pivot position [m]
+        (velocity mode) or None (position mode)."""
+        c = self.config
+        if c.position_N is not None:
+            position = np.array([float(f.value(t)) for f in c.position_N])
+            v_N = np.array([float(f.derivative(t)) for f in c.position_N])
+        else:
+            position = np.array(pivot_N, dtype=float)
+            v_N = (np.zeros(3) if c.velocity_N is None
+                   else np.array([float(f.value(t)) for f in c.velocity_N]))
+        angles = (c.roll, c.pitch, c.yaw)
+        euler = np.array([float(f.value(t)) for f in angles])
+        rates = np.array([float(f.derivative(t)) for f in angles])
+        q_NB = quat_from_euler(euler)
+        omega_B = omega_B_from_euler_rates(euler, rates)
+        pivot_B = np.asarray(c.pivot_B, dtype=float)
+        if np.any(pivot_B):
+            position = position - rotate_B_to_N(q_NB, pivot_B)
+            v_N = v_N - rotate_B_to_N(q_NB, np.cross(omega_B, pivot_B))
+        out = {
+            "vehicle/position_N": position,
+            "vehicle/q_NB": q_NB,
+            "vehicle/euler": euler,
+            "vehicle/v_N": v_N,
+            "vehicle/omega_B": omega_B,
+        }
+        for name, f in c.tilt.items():
+            out[f"vehicle/tilt/{name}"] = np.asarray(float(f.value(t)))
+        for name, s in c.signals.items():
+            out[name] = np.asarray(float(s.function.value(t)))
+        return out
+
+    def do_step(self, t_ns: int, dt_ns: int):
+        t1_ns = int(t_ns) + int(dt_ns)
+        c = self.config
+        if c.position_N is None and c.velocity_N is not None:
+            t0, t1 = to_s(self._t_ns), to_s(t1_ns)
+            self._position_N = self._position_N + np.array(
+                [float(f.integral(t0, t1)) for f in c.velocity_N])
+        self._t_ns = t1_ns
+        return None
+
+    def checkpoint(self):
+        pos = None if self.config.position_N is not None else self._position_N.copy()
+        return {"t_ns": self._t_ns, "position_N": pos}
+
+    def restore(self, state) -> None:
+        self._t_ns = int(state["t_ns"])
+        if state["position_N"] is not None:
+            self._position_N = np.array(state["position_N"], dtype=float)
+
+
+__all__ = ["PrescribedManeuver", "PrescribedConfig", "PrescribedSignal"]

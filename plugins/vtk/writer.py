@@ -1,0 +1,184 @@
+"""The ``vtk`` observer: particle field and lifting surfaces as ParaView files.
+
+Every ``every`` base ticks (and at the last tick) it writes, into ``<run>/vtk/``:
+
+- ``particles_<tick>.vtu`` from ``aero/particles`` (rows x, y, z [m], Γx, Γy, Γz [m^3/s],
+  σ [m]): one vertex per particle with point data ``gamma`` (vector) [m^3/s],
+  ``gamma_norm`` = |Γ| [m^3/s] and ``sigma`` [m];
+- ``lifting_lines_<tick>.vtu`` from ``aero/lifting_lines_N`` (bound-vortex segments, shape
+  (m, 2, 3) [m]): one line cell per segment, with cell data from every other array signal under
+  ``aero/`` whose first dimension is m at that tick (the per-element circulation and loads),
+  or the signals listed in ``cell_data``; arrays are named by the path after ``aero/`` with
+  ``_`` for ``/`` (``aero/gamma_bound`` -> ``gamma_bound``, ``aero/wing/cl_span`` ->
+  ``wing_cl_span``). With several surfaces, a quantity that every surface publishes
+  (``aero/<surface>/gamma_span``) is also concatenated in the order the surfaces appear in the
+  signal catalogue (the engine's order, which is the order of the segments) and attached as
+  ``gamma_span`` when the total length is m;
+- ``<name>_<tick>.vtu`` for every panel signal under ``aero/`` of shape (m, 4, 3) in frame N
+  (quadrilateral vortex-lattice or body panels, corners counter-clockwise [m];
+  ``aero/wing/panels_N`` -> ``wing_panels_N``), with cell data chosen as for the lines;
+- one ``.pvd`` per series (``particles.pvd``, ``lifting_lines.pvd``, ``wing_panels_N.pvd``):
+  time-series collections for ParaView (open one and press play), rewritten after each file so
+  they are valid even if the run stops early.
+
+Coordinates are in the world frame N (North-East-Down) as on the bus; ParaView shows them as
+they are (z down).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+from vortexhub.core.bus import Observer, PluginSpec, Role, SetupContext, Signal, Snapshot
+from vortexhub.core.bus.time import to_s
+
+PARTICLES = "aero/particles"
+LIFTING_LINES = "aero/lifting_lines_N"
+
+
+class VtkConfig(BaseModel):
+    """``config:`` block of the ``vtk`` observer.
+
+    Parameters
+    ----------
+    every : int or None
+        Ticks between two files [ticks], >= 1; None takes the scenario's
+        ``run.output.vtk_every`` when it is > 0, else 10.
+    particles, surfaces : bool
+        Write the particle field / the lifting lines.
+    folder : str
+        Sub-folder of the run folder.
+    cell_data : list of str or None
+        Signals attached to the lifting-line cells; None attaches every array under ``aero/``
+        whose length equals the number of segments.
+    """
+
+    model_config = ConfigDict(extra="forbid")
+    every: int | None = Field(None, ge=1)
+    particles: bool = True
+    surfaces: bool = True
+    folder: str = "vtk"
+    cell_data: list[str] | None = None
+
+
+class VtkWriter(Observer):
+    """ParaView output (.vtu + .pvd) of the particle field and the lifting surfaces."""
+
+    Config = VtkConfig
+
+    def spec(self) -> PluginSpec:
+        inputs = [Signal(PARTICLES, "1", (-1, 7), frame="N", start=None, optional=True),
+                  Signal(LIFTING_LINES, "m", (-1, 2, 3), frame="N", start=None, optional=True)]
+        return PluginSpec(inputs=inputs, role=Role.OBSERVER, observe_all=True,
+                          doc=self.doc_line())
+
+    def setup(self, ctx: SetupContext) -> None:
+        from vortexhub.adapters.vtk import PvdCollection
+
+        self.ctx = ctx
+        every = self.config.every
+        if every is None:
+            scen_every = (ctx.scenario.get("run", {}) or {}).get("output", {}) or {}
+            every = int(scen_every.get("vtk_every", 0) or 0) or 10
+        self.every = every
+        self.folder = None if ctx.run_dir is None else Path(ctx.run_dir) / self.config.folder
+        cat = ctx.signals
+        if self.config.cell_data is not None:
+            missing = [n for n in self.config.cell_data if n not in cat]
+            if missing:
+                raise ValueError(f"cell_data: no signal {missing} on the bus")
+            self.cell_candidates = list(self.config.cell_data)
+        else:
+            self.cell_candidates = sorted(
+                n for n, s in cat.items()
+                if n.startswith("aero/") and n not in (PARTICLES, LIFTING_LINES)
+                and len(s.shape) in (1, 2) and (len(s.shape) == 1 or s.shape[1] == 3)
+                and np.dtype(s.dtype).kind in "fiu")
+        self.per_surface: dict[str, list[str]] = {}  # quantity -> signals, catalogue order
+        if self.config.cell_data is None:
+            candidates = set(self.cell_candidates)
+            for n in (n for n in cat if n in candidates):  # catalogue order, not sorted
+                parts = n.split("/")
+                if len(parts) == 3 and len(cat[n].shape) == 1:
+                    self.per_surface.setdefault(parts[2], []).append(n)
+            self.per_surface = {q: v for q, v in self.per_surface.items() if len(v) > 1}
+        self.has_particles = self.config.particles and PARTICLES in cat
+        self.has_lines = self.config.surfaces and LIFTING_LINES in cat
+        self.panel_sets = sorted(
+            n for n, s in cat.items() if self.config.surfaces and n.startswith("aero/")
+            and len(s.shape) == 3 and s.shape[1:] == (4, 3) and s.frame == "N")
+        self.pvd: dict[str, PvdCollection] = {}
+        if self.folder is not None:
+            for stem in ["particles", "lifting_lines", *map(_stem, self.panel_sets)]:
+                self.pvd[stem] = PvdCollection(self.folder / f"{stem}.pvd")
+        self.written: list[Path] = []
+
+    def observe(self, snap: Snapshot) -> None:
+        if self.folder is None:
+            return
+        if snap.tick % self.every != 0 and snap.tick != self.ctx.steps:
+            return
+        from vortexhub.adapters.vtk import write_points, write_quads, write_segments
+
+        t = to_s(snap.t_ns)
+        meta = {"time": t, "tick": float(snap.tick)}
+        self._used: set[str] = set()
+        self._sizes: list[int] = []
+        if self.has_particles and PARTICLES in snap.values:
+            rows = np.asarray(snap.values[PARTICLES], dtype=float).reshape(-1, 7)
+            gamma = rows[:, 3:6]
+            f = write_points(self.folder / f"particles_{snap.tick:06d}", rows[:, :3],
+                             {"gamma": gamma, "gamma_norm": np.linalg.norm(gamma, axis=1),
+                              "sigma": rows[:, 6]}, field_data=meta)
+            self.pvd["particles"].add(f, t)
+            self.written.append(f)
+        if self.has_lines and LIFTING_LINES in snap.values:
+            seg = np.asarray(snap.values[LIFTING_LINES], dtype=float).reshape(-1, 2, 3)
+            f = write_segments(self.folder / f"lifting_lines_{snap.tick:06d}", seg,
+                               self._cell_data(snap, len(seg)), field_data=meta)
+            self.pvd["lifting_lines"].add(f, t)
+            self.written.append(f)
+        for name in self.panel_sets:
+            if name not in snap.values:
+                continue
+            quads = np.asarray(snap.values[name], dtype=float).reshape(-1, 4, 3)
+            m = len(quads)
+            f = write_quads(self.folder / f"{_stem(name)}_{snap.tick:06d}", quads.reshape(-1, 3),
+                            np.arange(4 * m).reshape(m, 4), self._cell_data(snap, m),
+                            field_data=meta)
+            self.pvd[_stem(name)].add(f, t)
+            self.written.append(f)
+        if self.config.cell_data is not None and self._sizes:
+            unused = [n for n in self.config.cell_data if n not in self._used]
+            if unused:
+                shapes = {n: tuple(np.shape(snap.values.get(n, ()))) for n in unused}
+                raise ValueError(f"cell_data {shapes}: no lifting-line or panel set of that "
+                                 f"length (cells: {sorted(set(self._sizes))})")
+
+    def _cell_data(self, snap: Snapshot, m: int) -> dict[str, np.ndarray]:
+        out = {}
+        for name in self.cell_candidates:
+            if name not in snap.values or name in self.panel_sets:
+                continue
+            a = np.asarray(snap.values[name], dtype=float)
+            if a.ndim >= 1 and a.shape[0] == m and (a.ndim == 1 or a.shape[1:] == (3,)):
+                out[_stem(name)] = a
+                self._used.add(name)
+        for q, names in self.per_surface.items():
+            if all(n in snap.values for n in names):
+                a = np.concatenate([np.asarray(snap.values[n], dtype=float) for n in names])
+                if a.shape == (m,):
+                    out[q] = a
+        self._sizes.append(m)
+        return out
+
+
+def _stem(name: str) -> str:
+    """``aero/wing/panels_N`` -> ``wing_panels_N`` (file stem and array name)."""
+    return "_".join(name.split("/")[1:])
+
+
+__all__ = ["VtkConfig", "VtkWriter"]
