@@ -7,6 +7,8 @@
 
 from setuptools import find_packages, setup
 
+DATA_FILES = ["*.yaml", "*.csv", "*.dat", "*.c", "*.h", "*.xml",
+              "**/*.yaml", "**/*.csv", "**/*.dat", "**/*.c", "**/*.h", "**/*.xml"]
 SUBTREES = {"core": "core", "plugins": "plugins", "adapters": "adapters", "configs": "configs"}
 
 packages = ["vortexhub"] + [f"vortexhub.{p}" for p in find_packages("vortexhub")]
@@ -21,7 +23,6 @@ for name, folder in SUBTREES.items():
 setup(
     packages=packages,
     package_dir=package_dir,
-    package_data={"vortexhub.configs": ["*.yaml", "**/*.yaml", "**/*.csv", "**/*.dat"],
-                  "vortexhub.core": ["**/*.csv"]},
+    package_data={name: DATA_FILES for name in packages},
     include_package_data=True,
 )

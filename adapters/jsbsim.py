@@ -1,0 +1,716 @@
+"""A thin, faithful wrapper of ``jsbsim.FGFDMExec`` for free flight driven by external loads.
+
+JSBSim integrates the rigid-body equations of motion; the loads come from outside (the aero
+engine) through ``<external_reactions>``. The wrapper
+
+- writes a minimal aircraft definition to a temporary folder: ``<metrics>``, ``<mass_balance>``
+  from our mass, CG and inertia, no aerodynamics, no propulsion, optional ground contacts, one
+  external force and one external moment in body axes (``BODY`` frame) applied at the body
+  reference point (the origin of ``B``), whose components are properties we write;
+- sets the initial conditions (position, attitude, body or NED velocity, body rates);
+- steps without lag (below); reads the state back in SI and our frames;
+- validates every property name once, at setup, against JSBSim's own catalogue (a write to a
+  misspelt property would silently create a new one), and keeps the nodes for the hot path.
+
+Units: SI outside, slug / ft / lbf / inch inside JSBSim. Every conversion factor is defined in
+the block ``Units`` below and nowhere else.
+
+Frames (docs/design.md §4): ``N`` is the local North-East-Down frame of the start point, fixed
+to the Earth; ``B`` is x forward, y right, z down, origin at the body reference point. JSBSim's
+structural frame (x aft, y right, z up, inches) has its origin at the same reference point.
+``position_N`` is the reference point relative to the start point, ``q_NB`` (scalar first)
+rotates B vectors into N, ``euler`` are the 3-2-1 angles of ``q_NB``, ``omega_B`` is the rate of
+B relative to N in B. With a round Earth, N is the start point's tangent frame, which differs
+from JSBSim's local-horizon frame at the current position by the angle travelled over the Earth
+(1.6e-4 rad per km).
+
+Lag-free co-simulation step
+---------------------------
+``FGFDMExec::Run`` first integrates the state over dt with the accelerations computed at the end
+of the previous frame, and only then evaluates forces and accelerations at the new state. A load
+written at t_k would therefore only act over [t_{k+1}, t_{k+2}]. :meth:`JSBSimBody.step` makes a
+load set at t_k act over [t_k, t_k+1]::
+
+    if the loads changed since JSBSim last evaluated its forces:
+        suspend_integration(); run(); resume_integration()   # dt = 0: no integration, no time
+                                                              # advance; forces and accelerations
+                                                              # re-evaluated at t_k, new loads
+    run()                                                     # integrate [t_k, t_k+1] with them
+
+Integrators (defaults chosen for a zero-order-hold load over the step): translational and
+rotational rates by rectangular Euler (the exact integral of a load held over the step),
+translational position by Adams-Bashforth 2 (exact for a constant acceleration once its one-step
+history exists; JSBSim starts the history with the initial velocity, so the first step misses
+``a dt^2 / 2``, a constant offset afterwards), rotational position by Buss' second-order method
+(exact for a constant angular acceleration about a fixed axis).
+"""
+
+from __future__ import annotations
+
+import difflib
+import logging
+import math
+import shutil
+import tempfile
+import threading
+import warnings
+from collections import deque
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from vortexhub.core.kinematics.frames import dcm_from_euler
+
+__all__ = [
+    "INTEGRATORS",
+    "GroundContact",
+    "InitialState",
+    "Integrators",
+    "JSBSimBody",
+    "JSBSimError",
+    "RigidBody",
+    "State",
+    "Units",
+    "aircraft_xml",
+]
+
+log = logging.getLogger("vortexhub.adapters.jsbsim")
+
+
+class Units:
+    """The one place where SI meets JSBSim's English units (exact definitions)."""
+
+    M_PER_FT = 0.3048
+    M_PER_IN = 0.0254
+    KG_PER_LB = 0.45359237
+    G0 = 9.80665  # standard gravity [m/s^2], defines the pound-force
+    N_PER_LBF = KG_PER_LB * G0
+    KG_PER_SLUG = N_PER_LBF / M_PER_FT  # 1 slug = 1 lbf s^2 / ft
+    KGM2_PER_SLUGFT2 = KG_PER_SLUG * M_PER_FT**2
+    NM_PER_LBFFT = N_PER_LBF * M_PER_FT
+    KGM3_PER_SLUGFT3 = KG_PER_SLUG / M_PER_FT**3
+    N_PER_M_PER_LBF_PER_FT = N_PER_LBF / M_PER_FT
+    # JSBSim turns a weight [lbf] into a mass [slug] with its own rounded constant.
+    JSBSIM_SLUG_TO_LB = 32.174049
+
+
+INTEGRATORS = {"none": 0, "euler": 1, "trapezoidal": 2, "ab2": 3, "ab3": 4, "ab4": 5,
+               "buss1": 6, "buss2": 7, "local_linearization": 8, "ab5": 9}
+_ROTATIONAL_ONLY = {"buss1", "buss2", "local_linearization"}
+
+# The flat, non-rotating Earth: a sphere of radius 1e9 ft (48 Earth radii), no rotation, no J2,
+# GM chosen for standard gravity at sea level. g varies by 2 h / R = 6.6e-7 per km of altitude;
+# the ECEF coordinates keep 1.2e-7 ft resolution; the local vertical turns by 3.3e-6 rad per km.
+FLAT_RADIUS_FT = 1.0e9
+
+
+class JSBSimError(RuntimeError):
+    """JSBSim refused a model, a property or an initial condition (with its log)."""
+
+
+@dataclass(frozen=True)
+class Integrators:
+    """JSBSim integrator per state: names from :data:`INTEGRATORS`.
+
+    Attributes
+    ----------
+    rotational_rate, translational_rate, rotational_position, translational_position : str
+        ``simulation/integrator/{rate,position}/{rotational,translational}``.
+    """
+
+    rotational_rate: str = "euler"
+    translational_rate: str = "euler"
+    rotational_position: str = "buss2"
+    translational_position: str = "ab2"
+
+    def codes(self) -> dict[str, int]:
+        """Property name -> JSBSim integer code; raises ``ValueError`` for a bad choice."""
+        out = {}
+        for key, kind, what in (("rotational_rate", "rate", "rotational"),
+                                ("translational_rate", "rate", "translational"),
+                                ("rotational_position", "position", "rotational"),
+                                ("translational_position", "position", "translational")):
+            name = getattr(self, key)
+            if name not in INTEGRATORS:
+                raise ValueError(f"integrator {key} = {name!r}: expected one of "
+                                 f"{', '.join(INTEGRATORS)}")
+            if name in _ROTATIONAL_ONLY and key != "rotational_position":
+                raise ValueError(f"integrator {key} = {name!r}: JSBSim allows {name} only for "
+                                 "the rotational position")
+            out[f"simulation/integrator/{kind}/{what}"] = INTEGRATORS[name]
+        return out
+
+
+@dataclass(frozen=True)
+class GroundContact:
+    """A BOGEY contact point of JSBSim's ground reactions.
+
+    Attributes
+    ----------
+    position_B : tuple of 3 float
+        Contact point in B relative to the reference point [m].
+    spring : float
+        Spring coefficient [N/m].
+    damping : float
+        Damping coefficient [N s/m].
+    static_friction, dynamic_friction : float
+        Friction coefficients [1].
+    """
+
+    position_B: tuple[float, float, float]
+    spring: float
+    damping: float
+    static_friction: float = 0.8
+    dynamic_friction: float = 0.5
+
+
+@dataclass(frozen=True)
+class RigidBody:
+    """What the generated aircraft definition is made of (SI).
+
+    Attributes
+    ----------
+    mass : float
+        Total mass [kg].
+    inertia_B : (3, 3) array_like
+        Inertia tensor about the CG in body axes [kg m^2]: ``J = ∫ (|r|^2 1 - r r^T) dm``, so the
+        off-diagonal elements are minus the products of inertia (``J_xz = -∫ x z dm``).
+    cg_B : tuple of 3 float
+        CG relative to the body reference point, in B [m].
+    ground_contacts : tuple of GroundContact
+        Optional contact points.
+    name : str
+        Model name (the file stem).
+    """
+
+    mass: float
+    inertia_B: tuple
+    cg_B: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    ground_contacts: tuple[GroundContact, ...] = ()
+    name: str = "vortexhub_body"
+
+    def __post_init__(self) -> None:
+        J = np.asarray(self.inertia_B, dtype=float)
+        if J.shape != (3, 3):
+            raise ValueError(f"inertia_B: expected a 3x3 tensor, got shape {J.shape}")
+        if not (math.isfinite(self.mass) and self.mass > 0):
+            raise ValueError(f"mass: expected a positive mass [kg], got {self.mass}")
+        if not np.allclose(J, J.T, rtol=1e-12, atol=0.0):
+            raise ValueError("inertia_B: the tensor is not symmetric")
+        if np.linalg.eigvalsh(J).min() <= 0:
+            raise ValueError("inertia_B: the tensor is not positive definite")
+
+
+def _structural_in(p_B) -> tuple[float, float, float]:
+    """A point of B [m] in JSBSim's structural frame (x aft, y right, z up) [in]."""
+    x, y, z = (float(v) for v in p_B)
+    return (-x / Units.M_PER_IN, y / Units.M_PER_IN, -z / Units.M_PER_IN)
+
+
+def _loc(tag: str, p_B, name: str | None = None) -> str:
+    x, y, z = _structural_in(p_B)
+    attr = f' name="{name}"' if name else ""
+    return (f'<{tag}{attr} unit="IN"><x>{x!r}</x><y>{y!r}</y><z>{z!r}</z></{tag}>')
+
+
+def aircraft_xml(body: RigidBody, earth: str) -> str:
+    """The JSBSim aircraft definition of ``body`` (English units, written here only).
+
+    Parameters
+    ----------
+    body : RigidBody
+    earth : {'flat', 'wgs84'}
+        ``flat`` adds a ``<planet>`` element: a non-rotating sphere of radius
+        :data:`FLAT_RADIUS_FT` with standard gravity at sea level; ``wgs84`` keeps JSBSim's
+        rotating WGS84 Earth with J2 gravity.
+    """
+    J = [[float(v) for v in row] for row in
+         np.asarray(body.inertia_B, dtype=float) / Units.KGM2_PER_SLUGFT2]
+    # JSBSim's default convention (negated_crossproduct_inertia="true") reads ixy, ixz, iyz and
+    # builds J_B = [[ixx, -ixy, ixz], [-ixy, iyy, -iyz], [ixz, -iyz, izz]] in body axes.
+    ixx, iyy, izz = J[0][0], J[1][1], J[2][2]
+    ixy, ixz, iyz = -J[0][1], J[0][2], -J[1][2]
+    weight_lb = body.mass / Units.KG_PER_SLUG * Units.JSBSIM_SLUG_TO_LB
+    planet = ""
+    if earth == "flat":
+        gm = Units.G0 / Units.M_PER_FT * FLAT_RADIUS_FT**2
+        planet = (f'<planet name="flat-nonrotating">'
+                  f'<semimajor_axis unit="FT">{FLAT_RADIUS_FT!r}</semimajor_axis>'
+                  f'<semiminor_axis unit="FT">{FLAT_RADIUS_FT!r}</semiminor_axis>'
+                  f'<rotation_rate unit="RAD/SEC">0.0</rotation_rate>'
+                  f'<GM unit="FT3/SEC2">{gm!r}</GM><J2>0.0</J2></planet>')
+    elif earth != "wgs84":
+        raise ValueError(f"earth = {earth!r}: expected 'flat' or 'wgs84'")
+    contacts = []
+    for i, c in enumerate(body.ground_contacts):
+        contacts.append(
+            f'<contact type="BOGEY" name="contact{i}">{_loc("location", c.position_B)}'
+            f"<static_friction>{c.static_friction!r}</static_friction>"
+            f"<dynamic_friction>{c.dynamic_friction!r}</dynamic_friction>"
+            f"<rolling_friction>0.0</rolling_friction>"
+            f'<spring_coeff unit="LBS/FT">{c.spring / Units.N_PER_M_PER_LBF_PER_FT!r}'
+            f"</spring_coeff>"
+            f'<damping_coeff unit="LBS/FT/SEC">{c.damping / Units.N_PER_M_PER_LBF_PER_FT!r}'
+            f"</damping_coeff><max_steer unit=\"DEG\">0.0</max_steer>"
+            f"<brake_group>NONE</brake_group><retractable>0</retractable></contact>")
+    origin = (0.0, 0.0, 0.0)
+    return f"""<?xml version="1.0"?>
+<fdm_config name="{body.name}" version="2.0" release="ALPHA">
+ <fileheader><author>vortexhub</author><description>rigid body driven by external loads
+ </description></fileheader>
+ {planet}
+ <metrics>
+  <wingarea unit="FT2">1.0</wingarea><wingspan unit="FT">1.0</wingspan>
+  <chord unit="FT">1.0</chord>
+  {_loc("location", origin, "AERORP")}
+  {_loc("location", origin, "EYEPOINT")}
+  {_loc("location", origin, "VRP")}
+ </metrics>
+ <mass_balance>
+  <ixx unit="SLUG*FT2">{ixx!r}</ixx><iyy unit="SLUG*FT2">{iyy!r}</iyy>
+  <izz unit="SLUG*FT2">{izz!r}</izz><ixy unit="SLUG*FT2">{ixy!r}</ixy>
+  <ixz unit="SLUG*FT2">{ixz!r}</ixz><iyz unit="SLUG*FT2">{iyz!r}</iyz>
+  <emptywt unit="LBS">{weight_lb!r}</emptywt>
+  {_loc("location", body.cg_B, "CG")}
+ </mass_balance>
+ <ground_reactions>{"".join(contacts)}</ground_reactions>
+ <propulsion/>
+ <external_reactions>
+  <force name="vh_force" frame="BODY" unit="LBS">
+   {_loc("location", origin)}
+   <direction><x>1</x><y>0</y><z>0</z></direction>
+  </force>
+  <moment name="vh_moment" frame="BODY" unit="LBSFT">
+   <direction><x>1</x><y>0</y><z>0</z></direction>
+  </moment>
+ </external_reactions>
+ <aerodynamics>
+  <axis name="DRAG"/><axis name="SIDE"/><axis name="LIFT"/>
+  <axis name="ROLL"/><axis name="PITCH"/><axis name="YAW"/>
+ </aerodynamics>
+</fdm_config>
+"""
+
+
+def _array(getter) -> np.ndarray:
+    """A 3x3 matrix from a JSBSim getter, which builds a ``numpy.matrix`` (deprecated)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PendingDeprecationWarning)
+        return np.array(getter(), dtype=float)
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b for two 3-vectors (cheaper than ``numpy.cross`` on the hot path)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]])
+
+
+def _quat_from_dcm(c: list) -> np.ndarray:
+    """Scalar-first unit quaternion (w >= 0) of one DCM given as nested lists (Shepperd).
+
+    Same convention as :func:`vortexhub.core.kinematics.frames.quat_from_dcm` (checked by the
+    tests); written out for one matrix because it runs every step.
+    """
+    tr = c[0][0] + c[1][1] + c[2][2]
+    if tr >= c[0][0] and tr >= c[1][1] and tr >= c[2][2]:
+        s = 2.0 * math.sqrt(1.0 + tr)
+        q = [0.25 * s, (c[2][1] - c[1][2]) / s, (c[0][2] - c[2][0]) / s, (c[1][0] - c[0][1]) / s]
+    elif c[0][0] >= c[1][1] and c[0][0] >= c[2][2]:
+        s = 2.0 * math.sqrt(1.0 + c[0][0] - c[1][1] - c[2][2])
+        q = [(c[2][1] - c[1][2]) / s, 0.25 * s, (c[0][1] + c[1][0]) / s, (c[0][2] + c[2][0]) / s]
+    elif c[1][1] >= c[2][2]:
+        s = 2.0 * math.sqrt(1.0 - c[0][0] + c[1][1] - c[2][2])
+        q = [(c[0][2] - c[2][0]) / s, (c[0][1] + c[1][0]) / s, 0.25 * s, (c[1][2] + c[2][1]) / s]
+    else:
+        s = 2.0 * math.sqrt(1.0 - c[0][0] - c[1][1] + c[2][2])
+        q = [(c[1][0] - c[0][1]) / s, (c[0][2] + c[2][0]) / s, (c[1][2] + c[2][1]) / s, 0.25 * s]
+    n = math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
+    if q[0] < 0.0:
+        n = -n
+    return np.array(q) / n
+
+
+def _euler_from_dcm(c: list) -> np.ndarray:
+    """3-2-1 angles of one DCM (as :func:`vortexhub.core.kinematics.frames.euler_from_dcm`)."""
+    s_theta = min(1.0, max(-1.0, -c[2][0]))
+    if abs(s_theta) > 1.0 - 1e-12:
+        return np.array([0.0, math.asin(s_theta), math.atan2(-c[0][1], c[1][1])])
+    return np.array([math.atan2(c[2][1], c[2][2]), math.asin(s_theta),
+                     math.atan2(c[1][0], c[0][0])])
+
+
+@dataclass(frozen=True)
+class InitialState:
+    """Initial conditions (SI, our frames).
+
+    Attributes
+    ----------
+    altitude : float
+        Altitude of the CG above sea level [m].
+    latitude, longitude : float
+        Geodetic latitude and longitude of the start point [rad] (round Earth only; the flat
+        Earth starts at 0, 0).
+    euler : tuple of 3 float
+        Roll, pitch, yaw (3-2-1) of B relative to N [rad].
+    v_B, v_N : tuple of 3 float, optional
+        Velocity of the CG relative to the ground, in B or in N [m/s]; give at most one.
+    omega_B : tuple of 3 float
+        Body rates relative to N [rad/s].
+    """
+
+    altitude: float = 1000.0
+    latitude: float = 0.0
+    longitude: float = 0.0
+    euler: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    v_B: tuple[float, float, float] | None = None
+    v_N: tuple[float, float, float] | None = None
+    omega_B: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        if self.v_B is not None and self.v_N is not None:
+            raise ValueError("initial state: give v_B or v_N, not both")
+
+
+@dataclass
+class State:
+    """The vehicle state in SI and our frames (see the module docstring).
+
+    Attributes
+    ----------
+    t : float
+        JSBSim's simulation time [s].
+    position_N, v_N : numpy.ndarray (3,)
+        Reference point relative to the start point [m]; its velocity [m/s], in N.
+    v_B : numpy.ndarray (3,)
+        Velocity of the CG relative to the ground, in B [m/s].
+    q_NB : numpy.ndarray (4,)
+        Attitude quaternion, scalar first, rotating B vectors into N.
+    euler : numpy.ndarray (3,)
+        Roll, pitch, yaw (3-2-1) [rad].
+    omega_B : numpy.ndarray (3,)
+        Body rates relative to N [rad/s].
+    altitude : float
+        Altitude of the reference point above sea level [m].
+    airspeed, alpha, beta : float
+        True airspeed [m/s], angle of attack and sideslip [rad] (JSBSim's).
+    gamma : float
+        Flight-path angle, positive climbing, from ``v_N`` [rad].
+    rho : float
+        Standard-atmosphere density at the CG [kg/m^3].
+    g : float
+        Gravitational acceleration at the CG [m/s^2].
+    """
+
+    t: float
+    position_N: np.ndarray
+    v_N: np.ndarray
+    v_B: np.ndarray
+    q_NB: np.ndarray
+    euler: np.ndarray
+    omega_B: np.ndarray
+    altitude: float
+    airspeed: float
+    alpha: float
+    beta: float
+    gamma: float
+    rho: float
+    g: float
+
+
+class _CaptureLogger:
+    """JSBSim's log, kept (last records) and forwarded to Python logging; one per thread."""
+
+    _local = threading.local()
+
+    @classmethod
+    def install(cls):
+        import jsbsim
+
+        if getattr(cls._local, "logger", None) is None:
+            class Logger(jsbsim.FGLogger):
+                def __init__(self):
+                    super().__init__()
+                    self.records: deque[tuple[int, str]] = deque(maxlen=200)
+                    self._level = 0
+                    self._text: list[str] = []
+
+                def set_level(self, level):
+                    self._level, self._text = int(level), []
+
+                def file_location(self, filename, line):
+                    self._text.append(f"{filename}:{line}: ")
+
+                def message(self, message):
+                    self._text.append(message)
+
+                def format(self, fmt):
+                    pass
+
+                def flush(self):
+                    text = "".join(self._text).strip()
+                    self._text = []
+                    if text:
+                        self.records.append((self._level, text))
+                        log.log(logging.WARNING if self._level >= 3 else logging.DEBUG,
+                                "JSBSim: %s", text)
+
+            logger = Logger()
+            jsbsim.set_logger(logger)
+            cls._local.logger = logger
+        return cls._local.logger
+
+
+class JSBSimBody:
+    """A rigid body flown by JSBSim under loads set from outside.
+
+    Parameters
+    ----------
+    body : RigidBody
+        Mass properties (and optional ground contacts).
+    dt : float
+        JSBSim's time step [s] (``set_dt``; ``simulation/dt`` is read-only).
+    earth : {'flat', 'wgs84'}
+        Flat non-rotating Earth (clean checks) or JSBSim's rotating WGS84 Earth.
+    integrators : Integrators, optional
+    workdir : path, optional
+        Where to write the aircraft folder (default: a temporary folder removed by
+        :meth:`close`).
+    """
+
+    FORCE = ("external_reactions/vh_force/x", "external_reactions/vh_force/y",
+             "external_reactions/vh_force/z")
+    MOMENT = ("external_reactions/vh_moment/l", "external_reactions/vh_moment/m",
+              "external_reactions/vh_moment/n")
+
+    def __init__(self, body: RigidBody, dt: float, earth: str = "flat",
+                 integrators: Integrators | None = None, workdir: str | Path | None = None):
+        import jsbsim
+
+        if not (math.isfinite(dt) and dt > 0):
+            raise ValueError(f"dt: expected a positive time step [s], got {dt}")
+        self.body = body
+        self.earth = earth
+        self.integrators = integrators or Integrators()
+        codes = self.integrators.codes()
+        self._logger = _CaptureLogger.install()
+        self._own_dir = workdir is None
+        self.root = Path(tempfile.mkdtemp(prefix="vortexhub_jsbsim_") if workdir is None
+                         else workdir)
+        folder = self.root / "aircraft" / body.name
+        folder.mkdir(parents=True, exist_ok=True)
+        (folder / f"{body.name}.xml").write_text(aircraft_xml(body, earth))
+        jsbsim.FGJSBBase().debug_lvl = 0  # no banner, no echo of the files
+        self.fdm = jsbsim.FGFDMExec(str(self.root))
+        self.fdm.set_debug_level(0)
+        self.fdm.disable_output()
+        try:
+            loaded = self.fdm.load_model(body.name)
+        except jsbsim.BaseError as exc:
+            raise JSBSimError(f"JSBSim could not load the generated model {folder}: {exc}\n"
+                              + self._log_tail()) from exc
+        if not loaded:
+            raise JSBSimError(f"JSBSim could not load the generated model {folder}:\n"
+                              + self._log_tail())
+        self._catalogue = {c.split(" (")[0]: c for c in self.fdm.get_property_catalog()}
+        for name, code in codes.items():
+            self._node(name, write=True).set_double_value(float(code))
+        self.fdm["simulation/gravity-model"] = 0.0 if earth == "flat" else 1.0
+        self.fdm.set_dt(dt)
+        self.dt = float(dt)
+        self._f_nodes = [self._node(n, write=True) for n in self.FORCE]
+        self._m_nodes = [self._node(n, write=True) for n in self.MOMENT]
+        self._node("external_reactions/vh_force/magnitude", write=True).set_double_value(1.0)
+        self._node("external_reactions/vh_moment/magnitude-lbsft",
+                   write=True).set_double_value(1.0)
+        read = {"x": "position/ecef-x-ft", "y": "position/ecef-y-ft", "z": "position/ecef-z-ft",
+                "u": "velocities/u-fps", "v": "velocities/v-fps", "w": "velocities/w-fps",
+                "p": "velocities/p-rad_sec", "q": "velocities/q-rad_sec",
+                "r": "velocities/r-rad_sec", "h": "position/h-sl-ft",
+                "vt": "velocities/vt-fps", "alpha": "aero/alpha-rad", "beta": "aero/beta-rad",
+                "rho": "atmosphere/rho-slugs_ft3", "g": "accelerations/gravity-ft_sec2",
+                "t": "simulation/sim-time-sec"}
+        self._r = {k: self._node(v) for k, v in read.items()}
+        self._propagate = self.fdm.get_propagate()
+        self._loads = np.zeros(6)
+        self._evaluated = np.zeros(6)  # the loads JSBSim's forces were last evaluated with
+        self._C_N_E = np.eye(3)
+        self._r0_E = np.zeros(3)
+        self.cg_B = np.asarray(body.cg_B, dtype=float)
+        self._cg_offset = bool(np.any(self.cg_B != 0.0))
+        self.initialized = False
+
+    # ----------------------------------------------------------------------------- properties
+    def _log_tail(self, n: int = 20) -> str:
+        return "\n".join(text for _, text in list(self._logger.records)[-n:])
+
+    def _node(self, name: str, write: bool = False):
+        """The property node ``name``, which must exist already (and be writable if asked)."""
+        import jsbsim
+
+        if name not in self._catalogue:
+            near = difflib.get_close_matches(name, list(self._catalogue), n=3)
+            hint = f"; did you mean {', '.join(near)}?" if near else ""
+            raise JSBSimError(f"JSBSim has no property '{name}'{hint}")
+        node = self.fdm.get_property_manager().get_node(name, False)
+        if write and not node.get_attribute(jsbsim.Attribute.WRITE):
+            raise JSBSimError(f"JSBSim property '{name}' is read-only")
+        return node
+
+    def get(self, name: str) -> float:
+        """Read any existing property (validated name; JSBSim units)."""
+        return self._node(name).get_double_value()
+
+    def set(self, name: str, value: float) -> None:
+        """Write any existing writable property (validated name; JSBSim units)."""
+        self._node(name, write=True).set_double_value(float(value))
+
+    # ----------------------------------------------------------------------------- lifecycle
+    def initialize(self, ic: InitialState) -> State:
+        """Apply the initial conditions (``run_ic``) and return the state at t = 0."""
+        if self.earth == "flat" and (ic.latitude != 0.0 or ic.longitude != 0.0):
+            raise ValueError("initial state: the flat Earth starts at latitude 0, longitude 0")
+        f = self.fdm
+        C_NB = dcm_from_euler(np.asarray(ic.euler, dtype=float))
+        # the IC's velocity is that of the CG; ours may be given for the CG in B or in N
+        values = {"ic/lat-geod-rad": ic.latitude, "ic/long-gc-rad": ic.longitude,
+                  "ic/h-sl-ft": ic.altitude / Units.M_PER_FT,
+                  "ic/phi-rad": ic.euler[0], "ic/theta-rad": ic.euler[1],
+                  "ic/psi-true-rad": ic.euler[2]}
+        v_B = np.zeros(3)
+        if ic.v_B is not None:
+            v_B = np.asarray(ic.v_B, dtype=float)
+        elif ic.v_N is not None:
+            v_B = C_NB.T @ np.asarray(ic.v_N, dtype=float)
+        for k, v in zip(("ic/u-fps", "ic/v-fps", "ic/w-fps"), v_B / Units.M_PER_FT,
+                        strict=True):
+            values[k] = v
+        for k, v in zip(("ic/p-rad_sec", "ic/q-rad_sec", "ic/r-rad_sec"), ic.omega_B,
+                        strict=True):
+            values[k] = v
+        for k, v in values.items():
+            self._node(k, write=True).set_double_value(float(v))
+        self._write_loads(np.zeros(6))
+        self._loads[:] = 0.0
+        if not f.run_ic():
+            raise JSBSimError("JSBSim refused the initial conditions:\n" + self._log_tail())
+        self._evaluated[:] = 0.0
+        # the start frame N: the local NED frame at the start point, fixed to the Earth
+        C_B_E = _array(self._propagate.get_Tec2b)
+        C_B_L = _array(self._propagate.get_Tl2b)
+        self._C_N_E = C_B_L.T @ C_B_E
+        self._r0_E = np.zeros(3)
+        self._r0_E = self._reference_point_E(C_B_E)
+        self.initialized = True
+        s = self.state()
+        want_v = C_NB @ (v_B - np.cross(np.asarray(ic.omega_B, dtype=float), self.cg_B))
+        if (np.abs(s.euler - np.asarray(ic.euler)).max() > 1e-9
+                or np.abs(s.v_N - want_v).max() > 1e-9 * max(1.0, np.abs(want_v).max())):
+            raise JSBSimError(f"JSBSim's initial state differs from the request: euler "
+                              f"{s.euler} vs {ic.euler}, v_N {s.v_N} vs {want_v}")
+        return s
+
+    def set_loads(self, force_B, moment_B) -> None:
+        """Loads for the next step, held over it (zero-order hold).
+
+        Parameters
+        ----------
+        force_B : array_like (3,)
+            Total external force in B [N] (gravity excluded: JSBSim adds it).
+        moment_B : array_like (3,)
+            Total external moment about the body reference point, in B [N m]; JSBSim moves it
+            to the CG (the force acts at the reference point).
+        """
+        loads = np.concatenate([np.asarray(force_B, dtype=float).reshape(3),
+                                np.asarray(moment_B, dtype=float).reshape(3)])
+        if not np.all(np.isfinite(loads)):
+            raise ValueError(f"loads must be finite: force_B {loads[:3]}, moment_B {loads[3:]}")
+        self._loads = loads
+        self._write_loads(loads)
+
+    def _write_loads(self, loads: np.ndarray) -> None:
+        values = loads.tolist()
+        for node, v in zip(self._f_nodes, values[:3], strict=True):
+            node.set_double_value(v / Units.N_PER_LBF)
+        for node, v in zip(self._m_nodes, values[3:], strict=True):
+            node.set_double_value(v / Units.NM_PER_LBFFT)
+
+    def set_dt(self, dt: float) -> None:
+        """Change JSBSim's time step [s] (``simulation/dt`` itself is read-only)."""
+        if not (math.isfinite(dt) and dt > 0):
+            raise ValueError(f"dt: expected a positive time step [s], got {dt}")
+        self.fdm.set_dt(float(dt))
+        self.dt = float(dt)
+
+    def step(self, substeps: int = 1) -> State:
+        """Advance ``substeps`` JSBSim frames of ``dt`` with the loads set last (lag-free)."""
+        if not self.initialized:
+            raise JSBSimError("call initialize() before step()")
+        f = self.fdm
+        if not np.array_equal(self._loads, self._evaluated):
+            f.suspend_integration()
+            f.run()
+            f.resume_integration()
+            self._evaluated = self._loads.copy()
+        for _ in range(substeps):
+            if not f.run():
+                raise JSBSimError("JSBSim stopped the run:\n" + self._log_tail())
+        return self.state()
+
+    # ----------------------------------------------------------------------------- read-back
+    def _reference_point_E(self, C_B_E: np.ndarray) -> np.ndarray:
+        r = self._r
+        p_E = np.array([r["x"].get_double_value(), r["y"].get_double_value(),
+                        r["z"].get_double_value()]) * Units.M_PER_FT
+        if self._cg_offset:
+            p_E -= C_B_E.T @ self.cg_B
+        return p_E - self._r0_E
+
+    def state(self) -> State:
+        """The current state, in SI and our frames."""
+        r = self._r
+        C_B_E = _array(self._propagate.get_Tec2b)
+        C_NB = self._C_N_E @ C_B_E.T
+        ft = Units.M_PER_FT
+        v_B = np.array([r["u"].get_double_value() * ft, r["v"].get_double_value() * ft,
+                        r["w"].get_double_value() * ft])
+        omega_B = np.array([r["p"].get_double_value(), r["q"].get_double_value(),
+                            r["r"].get_double_value()])
+        position_N = self._C_N_E @ self._reference_point_E(C_B_E)
+        altitude = r["h"].get_double_value() * ft
+        if self._cg_offset:
+            v_N = C_NB @ (v_B - _cross(omega_B, self.cg_B))
+            altitude += float(C_NB[2] @ self.cg_B)
+        else:
+            v_N = C_NB @ v_B
+        c = C_NB.tolist()
+        vn, ve, vd = v_N.tolist()
+        return State(
+            t=r["t"].get_double_value(),
+            position_N=position_N,
+            v_N=v_N,
+            v_B=v_B,
+            q_NB=_quat_from_dcm(c),
+            euler=_euler_from_dcm(c),
+            omega_B=omega_B,
+            altitude=altitude,
+            airspeed=r["vt"].get_double_value() * ft,
+            alpha=r["alpha"].get_double_value(),
+            beta=r["beta"].get_double_value(),
+            gamma=math.atan2(-vd, math.hypot(vn, ve)),
+            rho=r["rho"].get_double_value() * Units.KGM3_PER_SLUGFT3,
+            g=r["g"].get_double_value() * ft,
+        )
+
+    def mass_properties(self) -> tuple[float, np.ndarray]:
+        """Mass [kg] and inertia tensor about the CG in B [kg m^2] as JSBSim holds them."""
+        mb = self.fdm.get_mass_balance()
+        return (self.get("inertia/mass-slugs") * Units.KG_PER_SLUG,
+                _array(mb.get_J) * Units.KGM2_PER_SLUGFT2)
+
+    def close(self) -> None:
+        """Release JSBSim and remove the temporary aircraft folder."""
+        self.fdm = None
+        self._r = {}
+        if self._own_dir:
+            shutil.rmtree(self.root, ignore_errors=True)

@@ -1,0 +1,32 @@
+# Free flight of a small glider (configs/vehicles/glider.yaml: wing + horizontal tail,
+# statically stable): JSBSim flies it under the aero engine's loads, the engine moves the
+# geometry to JSBSim's state. No delay is needed on the loop: jsbsim is non-feedthrough.
+#
+# Release at trim. The trim was found with the engine alone in a prescribed level flight at
+# 13 m/s (60 steps of 8 ms, same wake settings): Cm about the reference point = +0.0148 at
+# alpha = 1.5 deg, -0.0445 at 3.0 deg, 0.00008 at 1.875 deg, where CL = 0.4488 and
+# CD = 0.02143. Hence gamma = -atan(CD / CL) = -2.734 deg and, with L = W cos(gamma) at
+# rho = 1.1117 kg/m^3 (ISA, 1000 m) and m = 2 kg, V = 14.01 m/s; pitch = gamma + alpha.
+# Until release_time the glider flies that path unaccelerated (the hold loads cancel gravity)
+# while the wake develops behind it; then it flies freely.
+#
+# Checks (tests/validation/test_jsbsim_glider.py): over the last second the glide is steady and
+# the glide angle -gamma matches atan(CD / CL) of the engine's loads within 5 %
+# (summary: glide_angle_deg, glide_angle_from_CD_CL_deg, glide_angle_rel_diff, glide_CL,
+# glide_airspeed_mps).
+case: glider_freeflight
+description: glider released at trim into free flight (aero engine + JSBSim 6-DOF)
+run: {name: glider_freeflight, dt: 0.008, t_end: 3.0}
+engine:
+  rho: 1.1117                   # [kg/m^3] ISA at the release altitude (JSBSim's atmo/rho)
+  vehicle: {include: vehicles/glider.yaml}
+  wake: {p_per_step: 1, overlap: 2.0, max_length: 3.0}
+plugins:
+  fdm:
+    use: jsbsim
+    config:
+      earth: flat
+      vehicle: vehicles/glider.yaml          # its mass: block
+      initial: {altitude: 1000.0, airspeed: 14.01, alpha: 1.875deg, gamma: -2.734deg}
+      release_time: 0.6                      # [s]
+      summary_window: 1.0                    # [s] glide figures averaged over the last second
