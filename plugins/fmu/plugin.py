@@ -1,0 +1,310 @@
+"""The ``fmu`` plugin: an FMI 2.0 or 3.0 co-simulation FMU as a bus participant.
+
+Per tick (the bus's master algorithm; FMI co-simulation's set-inputs / do-step / get-outputs)::
+
+    setup:       build a shipped FMU if needed; instantiate; check step == period * dt
+    initialize:  setupExperiment(t0, tolerance) -> enterInitializationMode -> parameters
+                 -> exitInitializationMode
+    set_inputs:  fmu_input = scale * bus[index] + offset        (set on the FMU at once)
+    get_outputs: bus[index] = scale * fmu_output + offset       (no time advance)
+    do_step:     doStep(t_k, period * dt); a termination request -> Status.TERMINATE with the
+                 FMU's message; an FMI error -> FMIError (the bus makes it PluginError with
+                 the plugin, the method and the tick)
+    finalize:    terminate (unless the FMU failed fatally) and free, always
+
+The spec follows the model description: inputs and outputs are the mapped variables; an output
+is feedthrough when ``<ModelStructure>`` lists a mapped input among its dependencies, or lists
+no dependencies at all (conservative). ``checkpoint()`` returns the serialized FMU state when the
+FMU can serialize it (else a state handle kept until finalize) and ``restore()`` sets it back.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from vortexhub.adapters.fmi import FMU, INTEGER_TYPES, REAL_TYPES, FMIError
+from vortexhub.core.bus import Plugin, PluginSpec, SetupContext, Signal, Status
+from vortexhub.plugins.fmu import units
+from vortexhub.plugins.fmu.build import resolve_fmu
+from vortexhub.plugins.fmu.config import FMUConfig, SignalMap, check_config
+from vortexhub.plugins.fmu.metrics import step_response
+
+_DTYPES = {"real": "float64", "integer": "int64", "boolean": "bool"}
+
+
+def _kind(fmi_type: str) -> str:
+    if fmi_type in REAL_TYPES:
+        return "real"
+    if fmi_type in INTEGER_TYPES:
+        return "integer"
+    if fmi_type == "Boolean":
+        return "boolean"
+    raise TypeError(f"FMU variables of type {fmi_type} cannot be mapped to the bus")
+
+
+@dataclass(frozen=True)
+class _Link:
+    var: str
+    entry: SignalMap
+
+
+class FMUPlugin(Plugin):
+    """Any FMI 2/3 co-simulation FMU: controllers, structural models, sensors (fmpy)."""
+
+    Config = FMUConfig
+
+    @classmethod
+    def check_config(cls, config: FMUConfig) -> list[str]:
+        """Problems of ``config`` against the FMU's model description (also run by Config)."""
+        return check_config(config)
+
+    def __init__(self, name: str, config=None):
+        super().__init__(name, config)
+        self.fmu: FMU | None = None
+        self._handles: list = []
+        self._fatal = False
+        self._initialized = False
+        self._track: list[tuple[float, float, float]] = []
+        self._reported: list[tuple[float, list[float]]] = []
+        self._now: dict[str, float] = {}
+
+    # ------------------------------------------------------------------ spec
+    def _groups(self, links: Mapping[str, SignalMap]) -> dict[str, list[_Link]]:
+        groups: dict[str, list[_Link]] = {}
+        for var, entry in links.items():
+            if entry.function is None:
+                groups.setdefault(entry.signal, []).append(_Link(var, entry))
+        return groups
+
+    def _published(self) -> list[_Link]:
+        """Inputs that follow a time function and publish it under ``signal``."""
+        return [_Link(v, e) for v, e in self.config.inputs.items()
+                if e.function is not None and e.signal]
+
+    def _bus_unit(self, links: list[_Link]) -> str:
+        entry = links[0].entry
+        if entry.unit:
+            return entry.unit
+        fmu_unit = self.config.model_info().variables[links[0].var].unit
+        return units.bus_style(fmu_unit) if fmu_unit else "1"
+
+    def spec(self) -> PluginSpec:
+        """Inputs, outputs and feedthrough from the config and the model description."""
+        info = self.config.model_info()
+        mapped_inputs = {v for v, e in self.config.inputs.items() if e.function is None}
+        inputs = []
+        for signal, links in self._groups(self.config.inputs).items():
+            kinds = {_kind(info.variables[lk.var].type) for lk in links}
+            inputs.append(Signal(signal, self._bus_unit(links), links[0].entry.bus_shape(),
+                                 _DTYPES[kinds.pop()] if len(kinds) == 1 else "float64",
+                                 optional=all(lk.entry.optional for lk in links),
+                                 doc=f"FMU input {', '.join(lk.var for lk in links)}"))
+        outputs, feedthrough = [], {}
+        for signal, links in self._groups(self.config.outputs).items():
+            kind = _kind(info.variables[links[0].var].type)
+            shape = links[0].entry.bus_shape()
+            start = np.zeros(shape, dtype=_DTYPES[kind])
+            for lk in links:
+                value = lk.entry.start if lk.entry.start is not None else 0
+                if lk.entry.index is None:
+                    start[...] = value
+                else:
+                    start[lk.entry.index] = value
+            outputs.append(Signal(signal, self._bus_unit(links), shape, _DTYPES[kind],
+                                  start=start, doc=f"FMU output "
+                                  f"{', '.join(lk.var for lk in links)}"))
+            feedthrough[signal] = any(info.depends_on_inputs(lk.var, mapped_inputs)
+                                      for lk in links)
+        for lk in self._published():
+            outputs.append(Signal(lk.entry.signal, self._bus_unit([lk]), (),
+                                  start=float(lk.entry.function.value(0.0)),
+                                  doc=f"time function of FMU input {lk.var}"))
+            feedthrough[lk.entry.signal] = False
+        return PluginSpec(inputs=inputs, outputs=outputs, feedthrough=feedthrough,
+                          doc=f"FMU {self.config.fmu} ({info.model_name}, FMI "
+                              f"{info.fmi_version})")
+
+    # ------------------------------------------------------------------ lifecycle
+    def setup(self, ctx: SetupContext) -> None:
+        """Build (shipped FMU) and instantiate; check the FMU step against period * dt."""
+        cfg = self.config
+        self.step_ns = ctx.period * ctx.dt_ns
+        if cfg.step is not None and abs(round(cfg.step * 1e9) - self.step_ns) > 0:
+            need = cfg.step * 1e9 / ctx.dt_ns
+            hint = f"set `period: {round(need)}` on this plugin" if \
+                abs(need - round(need)) < 1e-9 and round(need) >= 1 else \
+                "choose a step that is a multiple of run.dt"
+            raise ValueError(f"config step = {cfg.step:g} s but the plugin runs every "
+                             f"{ctx.period} tick(s) of dt = {ctx.dt_ns / 1e9:g} s "
+                             f"(= {self.step_ns / 1e9:g} s): {hint}")
+        path = resolve_fmu(cfg.fmu, cfg.fmi_version) if cfg.path is None else cfg.path
+        self.fmu = FMU(path, cfg.instance_name or self.name, logger=ctx.log.getChild("fmu"),
+                       logging_on=cfg.logging_on)
+        info = self.fmu.info
+        self._in = self._tables(cfg.inputs, info)
+        self._out = self._tables(cfg.outputs, info)
+        self._held = {s.name: s.start_value() for s in self.spec().outputs}
+
+    @staticmethod
+    def _tables(links: Mapping[str, SignalMap], info) -> dict[str, tuple]:
+        """Per kind: (names tuple, list of map entries), in one FMI call each."""
+        tables: dict[str, tuple[list, list]] = {}
+        for var, entry in links.items():
+            names, entries = tables.setdefault(_kind(info.variables[var].type), ([], []))
+            names.append(var)
+            entries.append(entry)
+        return {k: (tuple(n), e) for k, (n, e) in tables.items()}
+
+    def initialize(self, t_ns: int) -> None:
+        """Set up the experiment, set the parameters, initialise."""
+        fmu, cfg = self.fmu, self.config
+        fmu.setup_experiment(start_time=t_ns / 1e9, tolerance=cfg.tolerance)
+        fmu.enter_initialization_mode()
+        by_kind: dict[str, tuple[list, list]] = {}
+        for name, value in cfg.parameters.items():
+            names, values = by_kind.setdefault(_kind(fmu.info.variables[name].type), ([], []))
+            names.append(name)
+            values.append(value)
+        for kind, (names, values) in by_kind.items():
+            getattr(fmu, f"set_{kind}")(names, values)
+        fmu.exit_initialization_mode()
+        self._initialized = True
+
+    def set_inputs(self, inputs: Mapping[str, np.ndarray]) -> None:
+        """Convert the bus values and set them on the FMU."""
+        for kind, (names, entries) in self._in.items():
+            values = []
+            for e in entries:
+                if e.function is not None:
+                    values.append(e.scale * float(e.function.value(self.fmu.time)) + e.offset)
+                    continue
+                v = np.asarray(inputs[e.signal])
+                v = v[e.index] if e.index is not None else v
+                values.append(e.scale * float(v) + e.offset if kind == "real" else v.item())
+            getattr(self.fmu, f"set_{kind}")(names, values)
+            self._now.update(zip(names, values, strict=True))
+
+    def get_outputs(self) -> dict[str, np.ndarray]:
+        """Read the FMU outputs and convert them to bus values."""
+        out = {k: v.copy() for k, v in self._held.items()}
+        if self.config.report:
+            self._record()
+        for kind, (names, entries) in self._out.items():
+            for e, v in zip(entries, getattr(self.fmu, f"get_{kind}")(names), strict=True):
+                v = e.scale * v + e.offset if kind == "real" else v
+                if e.index is None:
+                    out[e.signal][...] = v
+                else:
+                    out[e.signal][e.index] = v
+        for lk in self._published():
+            out[lk.entry.signal][...] = float(lk.entry.function.value(self.fmu.time))
+        self._held = out
+        return out
+
+    def do_step(self, t_ns: int, dt_ns: int) -> Status | None:
+        """One FMU step; TERMINATE with the FMU's message when it asks to stop."""
+        track = self.config.step_response
+        if track is not None:  # the inputs this step acts on (the final ones of tick k)
+            self._track.append((t_ns / 1e9, self._now[track.setpoint],
+                                self._now[track.measurement]))
+        try:
+            result = self.fmu.do_step(t_ns / 1e9, dt_ns / 1e9)
+        except FMIError as exc:
+            self._fatal = exc.status >= 4
+            raise
+        if result.terminate:
+            self.message = (f"FMU '{self.fmu.name}' asked to terminate at t = "
+                            f"{result.time:.9g} s: {result.message}")
+            return Status.TERMINATE
+        return None
+
+    def _record(self) -> None:
+        """Sample the ``report:`` variables (FMU units) at the FMU's current time."""
+        names = tuple(self.config.report)
+        t = self.fmu.time
+        values = [float(self.fmu.get([n])[0]) for n in names]
+        if self._reported and self._reported[-1][0] == t:
+            self._reported[-1] = (t, values)
+        else:
+            self._reported.append((t, values))
+
+    def _report_figures(self) -> dict[str, float]:
+        if len(self._reported) < 3:
+            return {}
+        t = np.array([row[0] for row in self._reported])
+        figures = {}
+        for j, name in enumerate(self.config.report):
+            y = np.array([row[1][j] for row in self._reported])
+            key = f"{self.name}_{name}"
+            figures.update({f"{key}_final": float(y[-1]), f"{key}_max": float(y.max()),
+                            f"{key}_min": float(y.min())})
+            if y[-1] != y[0]:
+                resp = step_response(t, np.full_like(y, y[-1]), y, t_step=float(t[0]))
+                figures.update({f"{key}_overshoot_pct": resp["overshoot_pct"],
+                                f"{key}_settling_time_s": resp["settling_time_s"]})
+        return figures
+
+    def summary(self) -> dict[str, float]:
+        """Figures for ``summary.json``, keyed ``<plugin>_...``.
+
+        ``report:`` variables: final value, extremes, overshoot and settling time relative to
+        the final value, sampled at every output time. ``step_response:``: the figures of
+        :func:`vortexhub.plugins.fmu.metrics.step_response` from the inputs each FMU step
+        acted on (t_0 .. t_K-1).
+        """
+        figures = self._report_figures()
+        track = self.config.step_response
+        if track is None or len(self._track) < 3:
+            return figures
+        t, r, y = (np.array(c, dtype=float) for c in zip(*self._track, strict=True))
+        figures.update({f"{self.name}_{k}": v for k, v in
+                        step_response(t, r, y, track.t_step).items()})
+        return figures
+
+    def finalize(self, reason: str) -> None:
+        """Terminate and free the FMU (always; after a fatal error only free)."""
+        if self.fmu is None:
+            return
+        try:
+            for handle in self._handles:
+                self.fmu.free_state(handle)
+            self._handles = []
+            if self._initialized and not self._fatal:
+                self.fmu.terminate()
+        finally:
+            self.fmu.free()
+            self.fmu = None
+
+    # ------------------------------------------------------------------ checkpoints
+    def checkpoint(self) -> dict:
+        """The FMU state (serialized bytes when supported) and the held outputs."""
+        handle = self.fmu.get_state()
+        if self.fmu.info.can_serialize_state:
+            try:
+                state = {"fmu_bytes": self.fmu.serialize_state(handle)}
+            finally:
+                self.fmu.free_state(handle)
+        else:
+            self._handles.append(handle)
+            state = {"fmu_handle": handle}
+        state["held"] = {k: v.copy() for k, v in self._held.items()}
+        state["time"] = self.fmu.time
+        return state
+
+    def restore(self, state: dict) -> None:
+        """Set the FMU back to a state of :meth:`checkpoint`."""
+        if "fmu_bytes" in state:
+            handle = self.fmu.deserialize_state(state["fmu_bytes"])
+            try:
+                self.fmu.set_state(handle)
+            finally:
+                self.fmu.free_state(handle)
+        else:
+            self.fmu.set_state(state["fmu_handle"])
+        self._held = {k: v.copy() for k, v in state["held"].items()}
+        t = self.fmu.time = state["time"]
+        self._reported = [row for row in self._reported if row[0] <= t]
+        self._track = [row for row in self._track if row[0] < t]
