@@ -1,1 +1,1 @@
-"""vortexhub."""
+"""Viscous vortex particle method: kernels, direct sum, particle field, equations, solver."""

@@ -1,0 +1,117 @@
+"""Settings of the vortex particle method (the ``engine.vpm`` block of a scenario).
+
+```yaml
+vpm:
+  kernel: gaussian_erf           # singular | gaussian | gaussian_erf | winckelmans
+  formulation: reformulated      # classic | reformulated (Alvarez & Ning 2022, f = 0, g = 1/5)
+  stretching: transposed         # transposed | classic | none
+  viscous: core_spreading        # inviscid | core_spreading | pse
+  nu: 1.5e-5                     # kinematic viscosity [m^2/s]
+  relaxation: pedrizzetti        # pedrizzetti | pedrizzetti_corrected | none
+  rlxf: 0.3
+  integrator: rk3                # rk3 (Williamson low-storage) | euler
+  evaluator: {mode: auto, accuracy: 1.0e-4}
+```
+
+The equations and the meaning of each choice are in ``docs/theory_vpm.md``.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+
+class EvaluatorSettings(BaseModel):
+    """How the particle field's u and ∇u are evaluated (``vortexhub.core.vpm.evaluate``).
+
+    Parameters
+    ----------
+    mode : {"auto", "direct", "fast"}
+        ``direct``: O(N²) sum; ``fast``: the fast summation of ``core/vpm/fast``; ``auto``: fast
+        above ``crossover_n`` particles (plus targets), direct below.
+    accuracy : float
+        Relative accuracy asked of the fast evaluator [1].
+    crossover_n : int, optional
+        Size above which ``auto`` uses the fast evaluator; None = the measured default.
+    precision : {"float64", "float32"}
+        Arithmetic of the pair loops.
+    """
+
+    model_config = ConfigDict(extra="forbid")
+
+    mode: Literal["auto", "direct", "fast"] = "auto"
+    accuracy: float = Field(default=1e-4, gt=0.0, lt=1.0)
+    crossover_n: int | None = Field(default=None, ge=1)
+    precision: Literal["float64", "float32"] = "float64"
+
+
+class VPMSettings(BaseModel):
+    """Numerical scheme of the viscous vortex particle method (after FLOWVPM).
+
+    Parameters
+    ----------
+    kernel : str
+        Regularising kernel (``vortexhub.core.vpm.kernels``).
+    formulation : {"classic", "reformulated"}
+        Classic VPM, or the reformulated VPM (rVPM, f = 0, g = 1/5) where the core size follows
+        the stretching.
+    stretching : {"transposed", "classic", "none"}
+        dΓ/dt = (Γ·∇)ᵀu (transposed, conserves total vorticity), (Γ·∇)u (classic), or none.
+    viscous : {"inviscid", "core_spreading", "pse"}
+        Viscous scheme.
+    nu : float
+        Kinematic viscosity [m^2/s]; > 0 for a viscous scheme.
+    beta : float
+        Core spreading: reset the cores to ``sigma0`` once σ has grown by this factor [1].
+    sigma0 : float, optional
+        Core size after a core-spreading reset [m]; None = the smallest σ of the field when
+        the solver starts.
+    rbf_tol, rbf_max_iter : float, int
+        Relative residual and iteration limit of the conjugate-gradient RBF re-fit of Γ.
+    relaxation : {"pedrizzetti", "pedrizzetti_corrected", "none"}
+        Relaxation of Γ towards the local vorticity (divergence cleaning).
+    rlxf : float
+        Relaxation factor (0, 1].
+    relax_every : int
+        Relax every this many steps.
+    integrator : {"rk3", "euler"}
+        Williamson's low-storage third-order Runge–Kutta, or forward Euler.
+    max_particles : int
+        Hard limit on the particle count (a clear error when exceeded).
+    blowup_growth : float
+        The run stops (``VPMBlowUp``) when max|Γ| grows by more than this factor in one step.
+    evaluator : EvaluatorSettings
+    freestream_N : tuple of 3 float, optional
+        Uniform freestream velocity [m/s] (a function of time can be given to the solver).
+    """
+
+    model_config = ConfigDict(extra="forbid")
+
+    kernel: Literal["singular", "gaussian", "gaussian_erf", "winckelmans"] = "gaussian_erf"
+    formulation: Literal["classic", "reformulated"] = "reformulated"
+    stretching: Literal["transposed", "classic", "none"] = "transposed"
+    viscous: Literal["inviscid", "core_spreading", "pse"] = "inviscid"
+    nu: float = Field(default=0.0, ge=0.0)
+    beta: float = Field(default=1.5, gt=1.0)
+    sigma0: float | None = Field(default=None, gt=0.0)
+    rbf_tol: float = Field(default=1e-3, gt=0.0, lt=1.0)
+    rbf_max_iter: int = Field(default=50, ge=1)
+    relaxation: Literal["pedrizzetti", "pedrizzetti_corrected", "none"] = "pedrizzetti"
+    rlxf: float = Field(default=0.3, gt=0.0, le=1.0)
+    relax_every: int = Field(default=1, ge=1)
+    integrator: Literal["rk3", "euler"] = "rk3"
+    max_particles: int = Field(default=2_000_000, ge=1)
+    blowup_growth: float = Field(default=10.0, gt=1.0)
+    evaluator: EvaluatorSettings = Field(default_factory=EvaluatorSettings)
+    freestream_N: tuple[float, float, float] | None = None
+
+    @model_validator(mode="after")
+    def _check(self) -> VPMSettings:
+        if self.viscous != "inviscid" and self.nu <= 0.0:
+            raise ValueError(f"viscous: {self.viscous!r} needs nu > 0 [m^2/s], got nu = {self.nu}")
+        if self.kernel == "singular" and self.viscous != "inviscid":
+            raise ValueError("kernel: 'singular' has no core to spread or exchange; "
+                             "use viscous: 'inviscid' or a regularised kernel")
+        return self

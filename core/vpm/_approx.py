@@ -1,0 +1,151 @@
+"""Branch-free polynomial approximations used inside the pair loops (exp, erfcx, small-ρ series).
+
+Every function here is straight-line floating-point code (Horner chains, one integer bit-trick
+for 2**n) so that LLVM vectorises the pair loops that inline it. The coefficients were generated
+offline (Taylor series, or interpolation at Chebyshev nodes against scipy.special), as stated
+next to each function with its relative accuracy over the range where it is used (checked by
+``tests/unit/test_vpm_kernels.py`` against ``math``/``scipy``).
+"""
+
+from llvmlite import ir
+from numba import njit, types
+from numba.extending import intrinsic
+
+LOG2E = 1.4426950408889634
+LN2 = 0.6931471805599453
+HALF_LN2 = 0.34657359027997264
+
+
+@intrinsic
+def _pow2(typingctx, nf):
+    """2**n for an integral float64 ``nf`` in [-1022, 1023] built from its bits (vectorisable)."""
+    sig = types.float64(types.float64)
+
+    def codegen(context, builder, signature, args):
+        (x,) = args
+        n32 = builder.fptosi(x, ir.IntType(32))
+        n64 = builder.sext(n32, ir.IntType(64))
+        biased = builder.add(n64, ir.Constant(ir.IntType(64), 1023))
+        bits = builder.shl(biased, ir.Constant(ir.IntType(64), 52))
+        return builder.bitcast(bits, ir.DoubleType())
+
+    return sig, codegen
+
+
+@njit(cache=True, inline="always")
+def exp_neg(x):
+    """exp(x) for x <= 0 (x < -700 is clamped; the result is then ~1e-304, i.e. zero here).
+
+    n = floor(x log2 e), r = x - n ln2 in [0, ln2), exp(r) = sqrt(2) exp(r - ln2/2) with a
+    degree-11 Taylor polynomial on |r - ln2/2| <= 0.347 (truncation 6.3e-15), times 2**n from its
+    bits. Relative error <= 7e-15 for x in [-1, 0] and <= ~1e-13 at x = -700 (n ln2 rounding).
+    """
+    x = max(x, -700.0)
+    n = (x * LOG2E) // 1.0
+    r = x - n * LN2 - HALF_LN2
+    return _poly_exp(r) * _pow2(n)
+
+
+# --- erfcx(z) = exp(z^2) erfc(z) on z in [1/sqrt(2), 6.5]: erfcx(z) = T(t) / (z + 3),
+# t = (z - 3) / (z + 3); T is a degree-14 polynomial in t obtained by interpolation at Chebyshev
+# nodes of t in [-0.6185, 0.3684] against scipy.special.erfcx; max relative error 5e-15.
+ERFCX_K = 3.0
+ERFCX_ZMAX = 6.5
+
+
+@njit(cache=True, inline="always")
+def _poly_exp(x):
+    p = 3.5429031444732425e-08
+    p = p * x + 3.8971934589205664e-07
+    p = p * x + 3.897193458920567e-06
+    p = p * x + 3.5074741130285096e-05
+    p = p * x + 0.00028059792904228077
+    p = p * x + 0.0019641855032959655
+    p = p * x + 0.011785113019775794
+    p = p * x + 0.05892556509887897
+    p = p * x + 0.23570226039551587
+    p = p * x + 0.7071067811865476
+    p = p * x + 1.4142135623730951
+    p = p * x + 1.4142135623730951
+    return p
+
+
+@njit(cache=True, inline="always")
+def _poly_erfcx_t(x):
+    """erfcx(z) (z + 3) as a polynomial in t = (z - 3)/(z + 3), z in [0.707, 6.5]."""
+    p = 4.191823191391013e-07
+    p = p * x + -5.8197359019572515e-06
+    p = p * x + -1.6843390141287116e-05
+    p = p * x + 3.095970299140364e-05
+    p = p * x + 0.00010754387028504394
+    p = p * x + -0.0002768760781186656
+    p = p * x + -0.0005483189813748693
+    p = p * x + 0.003034070154830107
+    p = p * x + -0.0012124155546205737
+    p = p * x + -0.02682723496326882
+    p = p * x + 0.11952776124553394
+    p = p * x + -0.31046726189410806
+    p = p * x + 0.5902283571046344
+    p = p * x + -0.8833944531699233
+    p = p * x + 1.0740069070883391
+    return p
+
+
+@njit(cache=True, inline="always")
+def _poly_erf_small_p(x):
+    """P(s) = sum_m 2 s^m / (2m+3)!!, so that G_erf(s) = exp(-s/2) P(s) / sqrt(2 pi); s < 1."""
+    p = 3.230869874199533e-16
+    p = p * x + 9.369522635178644e-15
+    p = p * x + 2.529771111498234e-13
+    p = p * x + 6.324427778745585e-12
+    p = p * x + 1.4546183891114846e-10
+    p = p * x + 3.0546986171341176e-09
+    p = p * x + 5.803927372554824e-08
+    p = p * x + 9.8666765333432e-07
+    p = p * x + 1.48000148000148e-05
+    p = p * x + 0.0001924001924001924
+    p = p * x + 0.0021164021164021165
+    p = p * x + 0.01904761904761905
+    p = p * x + 0.13333333333333333
+    p = p * x + 0.6666666666666666
+    return p
+
+
+@njit(cache=True, inline="always")
+def _poly_gau_small_g(x):
+    """(1 - exp(-u))/u = sum_k (-u)^k/(k+1)!, 14 terms, for u = rho^3 < 0.5."""
+    p = -1.1470745597729725e-11
+    p = p * x + 1.6059043836821613e-10
+    p = p * x + -2.08767569878681e-09
+    p = p * x + 2.505210838544172e-08
+    p = p * x + -2.755731922398589e-07
+    p = p * x + 2.7557319223985893e-06
+    p = p * x + -2.48015873015873e-05
+    p = p * x + 0.0001984126984126984
+    p = p * x + -0.001388888888888889
+    p = p * x + 0.008333333333333333
+    p = p * x + -0.041666666666666664
+    p = p * x + 0.16666666666666666
+    p = p * x + -0.5
+    p = p * x + 1.0
+    return p
+
+
+@njit(cache=True, inline="always")
+def _poly_gau_small_dg(x):
+    """d/du of (1 - exp(-u))/u, 14 terms, for u = rho^3 < 0.5."""
+    p = 1.0706029224547743e-11
+    p = p * x + -1.4911969277048643e-10
+    p = p * x + 1.9270852604185937e-09
+    p = p * x + -2.296443268665491e-08
+    p = p * x + 2.505210838544172e-07
+    p = p * x + -2.48015873015873e-06
+    p = p * x + 2.2045855379188714e-05
+    p = p * x + -0.00017361111111111112
+    p = p * x + 0.0011904761904761906
+    p = p * x + -0.006944444444444445
+    p = p * x + 0.03333333333333333
+    p = p * x + -0.125
+    p = p * x + 0.3333333333333333
+    p = p * x + -0.5
+    return p

@@ -1,0 +1,266 @@
+"""Direct O(M N) summation of the particle-induced velocity u and its gradient ∇u.
+
+u(x) = -1/(4π) Σ_p g(r/σ)/r³ (x - x_p) × Γ_p, J[i, a, b] = ∂u_a/∂x_b at target i (see
+``vortexhub.core.vpm.kernels`` for g and the (q, h) form the loops use).
+
+Core size of a pair (the rule, also in the docstrings below):
+    target_sigma is None  ->  σ_ij = σ_j               (the source's core; FLOWVPM's choice)
+    target_sigma given    ->  σ_ij = sqrt((σ_i² + σ_j²)/2)   (symmetric; costs one more sqrt/div)
+
+Pairs at zero distance (a target on top of a source) contribute nothing when ``skip_self``;
+otherwise they contribute the regular r → 0 limit (u = 0, J = -q(0) ε Γ / 4π) of a regularised
+kernel (the singular kernel always skips them).
+
+Implementation: numba ``parallel=True`` (prange over targets), ``fastmath=True``, float64; the
+inputs are copied once into structure-of-arrays columns so that the inner loop over sources is
+unit-stride and vectorises (the kernel functions are branch-free polynomial code). One loop is
+compiled per (kernel, core rule, u or u + ∇u) with these as compile-time constants (a runtime
+kernel switch inside the loop stops LLVM from vectorising it: 3x slower), on first use, and
+cached on disk.
+
+Vector width (measured on this CPU, AMD EPYC znver1: AVX2, no AVX-512, two 128-bit FMA pipes
+per core): LLVM's default 256-bit vectors are kept. Tried through
+``llvmlite.binding.set_option("", ...)`` before compiling: ``-force-vector-width=8`` (8-wide
+vectors legalised to 2 x 256 bit, the "512-bit" setting of issue 4) and
+``-force-vector-interleave=2`` made the gaussian_erf u + ∇u loop 10 % and 40 % slower (the 15
+accumulators already exceed the 16 ymm registers); ``NUMBA_CPU_FEATURES`` cannot enable AVX-512
+on a CPU without it. Measured (benchmarks/vpm_direct.py, CPU time of both cores): gaussian_erf
+u + ∇u 0.11 G pairs/s = 17 GFLOP/s at 170 flops/pair, about half of the 32 GFLOP/s peak;
+singular 0.29 G pairs/s. See docs/theory_vpm.md §3 for the roofline.
+"""
+
+import numpy as np
+from numba import njit, prange
+
+from vortexhub.core.vpm.kernels import _INV_4PI, SINGULAR, pair_q, pair_qh
+
+
+def _soa(a, name, n=None):
+    a = np.asarray(a, dtype=np.float64)
+    if a.ndim != 2 or a.shape[1] != 3 or (n is not None and a.shape[0] != n):
+        want = f"({n}, 3)" if n is not None else "(N, 3)"
+        raise ValueError(f"{name} must have shape {want}, got {a.shape}")
+    return (np.ascontiguousarray(a[:, 0]), np.ascontiguousarray(a[:, 1]),
+            np.ascontiguousarray(a[:, 2]))
+
+
+def _prepare(targets_x, src_x, src_gamma, src_sigma, target_sigma, out_u, out_J, want_J):
+    tx, ty, tz = _soa(targets_x, "targets_x")
+    m = tx.shape[0]
+    sx, sy, sz = _soa(src_x, "src_x")
+    n = sx.shape[0]
+    gx, gy, gz = _soa(src_gamma, "src_gamma", n)
+    sig = np.ascontiguousarray(np.asarray(src_sigma, dtype=np.float64).reshape(-1))
+    if sig.shape[0] != n:
+        raise ValueError(f"src_sigma must have shape ({n},), got {np.shape(src_sigma)}")
+    if n and not np.all(sig > 0.0):
+        raise ValueError("src_sigma must be > 0 everywhere")
+    if target_sigma is None:
+        tsig = np.zeros(0)
+    else:
+        tsig = np.ascontiguousarray(np.asarray(target_sigma, dtype=np.float64).reshape(-1))
+        if tsig.shape[0] != m:
+            raise ValueError(f"target_sigma must have shape ({m},), got {np.shape(target_sigma)}")
+    if out_u is None:
+        out_u = np.empty((m, 3))
+    elif out_u.shape != (m, 3) or out_u.dtype != np.float64:
+        raise ValueError(f"out_u must be a float64 array of shape ({m}, 3)")
+    if want_J:
+        if out_J is None:
+            out_J = np.empty((m, 3, 3))
+        elif out_J.shape != (m, 3, 3) or out_J.dtype != np.float64:
+            raise ValueError(f"out_J must be a float64 array of shape ({m}, 3, 3)")
+    src = (sx, sy, sz, gx, gy, gz, sig * sig, 1.0 / sig)
+    return (tx, ty, tz), tsig, src, out_u, out_J
+
+
+def _make_uj(kid, pairwise, mask_q):
+    """u + ∇u pair loop specialised (compile-time constants) for one kernel and core rule."""
+
+    @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
+    def uj(tx, ty, tz, tsig2, sx, sy, sz, gx, gy, gz, sig2, isig, accumulate, out_u, out_J):
+        m = tx.shape[0]
+        n = sx.shape[0]
+        for i in prange(m):
+            xi = tx[i]
+            yi = ty[i]
+            zi = tz[i]
+            si2 = tsig2[i] if pairwise else 0.0
+            ux = 0.0
+            uy = 0.0
+            uz = 0.0
+            ax = 0.0
+            ay = 0.0
+            az = 0.0
+            m00 = 0.0
+            m01 = 0.0
+            m02 = 0.0
+            m10 = 0.0
+            m11 = 0.0
+            m12 = 0.0
+            m20 = 0.0
+            m21 = 0.0
+            for j in range(n):
+                dx = xi - sx[j]
+                dy = yi - sy[j]
+                dz = zi - sz[j]
+                r2 = dx * dx + dy * dy + dz * dz
+                if pairwise:
+                    s2 = 0.5 * (si2 + sig2[j])
+                    q, h = pair_qh(kid, r2, s2, 1.0 / np.sqrt(s2))
+                else:
+                    q, h = pair_qh(kid, r2, sig2[j], isig[j])
+                nz = r2 > 0.0
+                h = h if nz else 0.0
+                if mask_q:
+                    q = q if nz else 0.0
+                cx = dy * gz[j] - dz * gy[j]
+                cy = dz * gx[j] - dx * gz[j]
+                cz = dx * gy[j] - dy * gx[j]
+                ux += q * cx
+                uy += q * cy
+                uz += q * cz
+                ax += q * gx[j]
+                ay += q * gy[j]
+                az += q * gz[j]
+                hx = h * cx
+                hy = h * cy
+                hz = h * cz
+                m00 += hx * dx
+                m01 += hx * dy
+                m02 += hx * dz
+                m10 += hy * dx
+                m11 += hy * dy
+                m12 += hy * dz
+                m20 += hz * dx
+                m21 += hz * dy
+            # (d × Γ) ⊥ d, so Σ h (d × Γ)_a d_a = 0: the trace gives m22 = -m00 - m11.
+            m22 = -m00 - m11
+            c = -_INV_4PI
+            if not accumulate:
+                for a in range(3):
+                    out_u[i, a] = 0.0
+                    for b in range(3):
+                        out_J[i, a, b] = 0.0
+            out_u[i, 0] += c * ux
+            out_u[i, 1] += c * uy
+            out_u[i, 2] += c * uz
+            out_J[i, 0, 0] += c * m00
+            out_J[i, 0, 1] += c * (m01 + az)
+            out_J[i, 0, 2] += c * (m02 - ay)
+            out_J[i, 1, 0] += c * (m10 - az)
+            out_J[i, 1, 1] += c * m11
+            out_J[i, 1, 2] += c * (m12 + ax)
+            out_J[i, 2, 0] += c * (m20 + ay)
+            out_J[i, 2, 1] += c * (m21 - ax)
+            out_J[i, 2, 2] += c * m22
+
+    return uj
+
+
+def _make_u(kid, pairwise):
+    """u-only pair loop specialised for one kernel and core rule."""
+
+    @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
+    def u_only(tx, ty, tz, tsig2, sx, sy, sz, gx, gy, gz, sig2, isig, accumulate, out_u):
+        m = tx.shape[0]
+        n = sx.shape[0]
+        for i in prange(m):
+            xi = tx[i]
+            yi = ty[i]
+            zi = tz[i]
+            si2 = tsig2[i] if pairwise else 0.0
+            ux = 0.0
+            uy = 0.0
+            uz = 0.0
+            for j in range(n):
+                dx = xi - sx[j]
+                dy = yi - sy[j]
+                dz = zi - sz[j]
+                r2 = dx * dx + dy * dy + dz * dz
+                if pairwise:
+                    s2 = 0.5 * (si2 + sig2[j])
+                    q = pair_q(kid, r2, s2, 1.0 / np.sqrt(s2))
+                else:
+                    q = pair_q(kid, r2, sig2[j], isig[j])
+                q = q if r2 > 0.0 else 0.0
+                ux += q * (dy * gz[j] - dz * gy[j])
+                uy += q * (dz * gx[j] - dx * gz[j])
+                uz += q * (dx * gy[j] - dy * gx[j])
+            c = -_INV_4PI
+            if not accumulate:
+                out_u[i, 0] = 0.0
+                out_u[i, 1] = 0.0
+                out_u[i, 2] = 0.0
+            out_u[i, 0] += c * ux
+            out_u[i, 1] += c * uy
+            out_u[i, 2] += c * uz
+
+    return u_only
+
+
+_LOOPS = {}
+
+
+def _loop(grad, kid, pairwise, skip_self):
+    """The compiled loop for (gradient?, kernel, core rule, self rule), built on first use."""
+    kid = int(kid)
+    if kid not in (0, 1, 2, 3):
+        raise ValueError(f"unknown kernel id {kid}; expected 0..3 (see kernels.KERNEL_IDS)")
+    mask_q = bool(skip_self) or kid == SINGULAR
+    key = (grad, kid, bool(pairwise), mask_q if grad else True)
+    if key not in _LOOPS:
+        _LOOPS[key] = _make_uj(kid, bool(pairwise), mask_q) if grad else _make_u(kid, pairwise)
+    return _LOOPS[key]
+
+
+def induced_velocity_gradient(targets_x, src_x, src_gamma, src_sigma, kernel_id,
+                              target_sigma=None, out_u=None, out_J=None, skip_self=True,
+                              accumulate=False):
+    """Velocity and velocity gradient induced by particles at targets (direct sum, O(M N)).
+
+    Parameters
+    ----------
+    targets_x : (M, 3) array [m]
+    src_x : (N, 3) array [m]
+    src_gamma : (N, 3) array
+        Vector strengths Γ [m^3/s].
+    src_sigma : (N,) array
+        Core sizes σ [m], > 0.
+    kernel_id : int
+        ``kernels.SINGULAR | GAUSSIAN | GAUSSIAN_ERF | WINCKELMANS``.
+    target_sigma : (M,) array or None
+        Pair core rule: None -> σ_ij = σ_j; given -> σ_ij = sqrt((σ_i² + σ_j²)/2) [m].
+    out_u, out_J : arrays or None
+        (M, 3) and (M, 3, 3) float64 outputs, overwritten (or added to if ``accumulate``).
+    skip_self : bool
+        Zero-distance pairs contribute nothing (True) or their regular r → 0 limit (False).
+
+    Returns
+    -------
+    u : (M, 3) array [m/s]
+    J : (M, 3, 3) array [1/s], J[i, a, b] = ∂u_a/∂x_b.
+    """
+    t, tsig, src, out_u, out_J = _prepare(targets_x, src_x, src_gamma, src_sigma, target_sigma,
+                                          out_u, out_J, True)
+    loop = _loop(True, kernel_id, target_sigma is not None, skip_self)
+    loop(t[0], t[1], t[2], tsig * tsig, *src, bool(accumulate), out_u, out_J)
+    return out_u, out_J
+
+
+def induced_velocity(targets_x, src_x, src_gamma, src_sigma, kernel_id, target_sigma=None,
+                     out_u=None, skip_self=True, accumulate=False):
+    """Velocity induced by particles at targets (direct sum); see ``induced_velocity_gradient``.
+
+    Pair core rule: σ_ij = σ_j when ``target_sigma`` is None, else sqrt((σ_i² + σ_j²)/2).
+    Zero-distance pairs contribute nothing (u has no r → 0 self term for any kernel).
+
+    Returns
+    -------
+    u : (M, 3) array [m/s]
+    """
+    t, tsig, src, out_u, _ = _prepare(targets_x, src_x, src_gamma, src_sigma, target_sigma,
+                                      out_u, None, False)
+    loop = _loop(False, kernel_id, target_sigma is not None, skip_self)
+    loop(t[0], t[1], t[2], tsig * tsig, *src, bool(accumulate), out_u)
+    return out_u

@@ -1,0 +1,257 @@
+"""The VPM time step: evaluate, integrate, relax, reset cores, check for blow-up.
+
+Step algorithm (``VPMSolver.step(dt, t)``), one call per engine step:
+
+1. Integrate t -> t + dt with Williamson's low-storage RK3 (a = 0, -5/9, -153/128;
+   b = 1/3, 15/16, 8/15; stage times t, t + dt/3, t + 3dt/4) or forward Euler. Each stage:
+   evaluate u, ∇u of the whole field (free and static particles induce) at the particles
+   (``vortexhub.core.vpm.evaluate``), add U∞(t_stage), form dx/dt, dΓ/dt, dσ/dt
+   (``equations.rates``, plus PSE when chosen) for the free particles, update the registers
+   q ← a q + dt f, y ← y + b q. Static particles keep x, Γ, σ.
+2. Relaxation every ``relax_every`` steps: re-evaluate ∇u at the new positions and relax Γ
+   towards ω (FLOWVPM does the same extra evaluation after its RK3 step).
+3. Core spreading: when max σ of the free particles exceeds β σ₀, reset every free core to
+   σ₀ and re-fit Γ (RBF, ``viscous.rbf_refit``).
+4. Blow-up check: any non-finite x, Γ, σ, or max|Γ| grown by more than ``blowup_growth`` in
+   the step raises ``VPMBlowUp`` naming the step and the worst particle.
+
+The solver keeps no state outside the particle field except the scalars in ``field.meta``
+(step count, time, σ₀), so ``field.save`` / ``ParticleField.load`` restart bit-for-bit.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from vortexhub.core.config.vpm import VPMSettings
+from vortexhub.core.vpm import equations, viscous
+from vortexhub.core.vpm.evaluate import evaluate
+from vortexhub.core.vpm.field import ParticleField
+from vortexhub.core.vpm.kernels import KERNEL_IDS
+
+_RK3_A = (0.0, -5.0 / 9.0, -153.0 / 128.0)
+_RK3_B = (1.0 / 3.0, 15.0 / 16.0, 8.0 / 15.0)
+_RK3_C = (0.0, 1.0 / 3.0, 3.0 / 4.0)
+_STRETCH = {"none": equations.STRETCH_NONE, "transposed": equations.STRETCH_TRANSPOSED,
+            "classic": equations.STRETCH_CLASSIC}
+
+
+class VPMBlowUp(RuntimeError):
+    """The particle field became non-finite or its strengths grew without bound."""
+
+
+class VPMSolver:
+    """Viscous vortex particle method on a ``ParticleField``.
+
+    Parameters
+    ----------
+    settings : VPMSettings
+    field : ParticleField, optional
+        Particles to advance (a new empty field if None).
+    freestream : callable t [s] -> (3,) [m/s], optional
+        Time-dependent uniform freestream; overrides ``settings.freestream_N``.
+    """
+
+    def __init__(self, settings: VPMSettings | None = None, field: ParticleField | None = None,
+                 freestream: Callable[[float], np.ndarray] | None = None):
+        self.settings = settings or VPMSettings()
+        s = self.settings
+        self.kernel_id = KERNEL_IDS[s.kernel]
+        self.field = field if field is not None else ParticleField(
+            max_particles=s.max_particles)
+        if self.field.max_particles is None:
+            self.field.max_particles = s.max_particles
+        if freestream is not None:
+            self._uinf = freestream
+        elif s.freestream_N is not None:
+            u0 = np.asarray(s.freestream_N, dtype=np.float64)
+            self._uinf = lambda t: u0
+        else:
+            self._uinf = None
+        meta = self.field.meta
+        meta.setdefault("step", 0.0)
+        meta.setdefault("t_s", 0.0)
+        if s.sigma0 is not None:
+            meta["sigma0"] = float(s.sigma0)
+        self.last_reset_info: dict | None = None
+
+    # ---------------------------------------------------------------- state
+    @property
+    def step_count(self) -> int:
+        """Steps taken (restored from the field's meta on restart)."""
+        return int(self.field.meta["step"])
+
+    @property
+    def t_s(self) -> float:
+        """Time of the field [s]."""
+        return float(self.field.meta["t_s"])
+
+    def freestream(self, t_s: float) -> np.ndarray:
+        """U∞(t) [m/s]."""
+        return np.zeros(3) if self._uinf is None else np.asarray(self._uinf(t_s), dtype=float)
+
+    @property
+    def sigma0(self) -> float | None:
+        """Core size after a core-spreading reset [m]."""
+        f = self.field
+        if "sigma0" not in f.meta:
+            free = ~f.static
+            if not np.any(free):
+                return None
+            f.meta["sigma0"] = float(np.min(f.sigma[free]))
+        return f.meta["sigma0"]
+
+    # ---------------------------------------------------------------- evaluation
+    def induced_velocity(self, targets_x) -> np.ndarray:
+        """Velocity induced by all particles (free and static) at points (M, 3) [m/s].
+
+        The freestream is not included.
+        """
+        u, _ = evaluate(self.field, self.kernel_id, self.settings.evaluator,
+                        targets_x=np.asarray(targets_x, dtype=np.float64).reshape(-1, 3),
+                        gradient=False)
+        return u
+
+    def _evaluate_field(self, t_s: float) -> None:
+        f = self.field
+        evaluate(f, self.kernel_id, self.settings.evaluator, out_u=f.u, out_J=f.J)
+        if self._uinf is not None:
+            f.u[...] += self.freestream(t_s)
+
+    def _rates(self, dgdt, dsdt) -> None:
+        f = self.field
+        s = self.settings
+        nu_spread = s.nu if s.viscous == "core_spreading" else 0.0
+        equations.rates(f.static, f.gamma, f.sigma, f.J, _STRETCH[s.stretching],
+                        s.formulation == "reformulated", nu_spread, dgdt, dsdt)
+        if s.viscous == "pse":
+            pse = np.empty_like(dgdt)
+            viscous.pse_rate(f.x, f.gamma, f.sigma, f.vol, s.nu, pse)
+            pse[f.static] = 0.0
+            dgdt += pse
+
+    # ---------------------------------------------------------------- stepping
+    def step(self, dt_s: float, t_s: float | None = None) -> None:
+        """Advance the free particles from t to t + dt (see the module docstring).
+
+        Parameters
+        ----------
+        dt_s : float
+            Time step [s], > 0.
+        t_s : float, optional
+            Time at the start of the step [s] (default: the solver's clock).
+        """
+        if not dt_s > 0.0:
+            raise ValueError(f"VPM time step must be > 0 s, got {dt_s}")
+        f = self.field
+        t0 = self.t_s if t_s is None else float(t_s)
+        _ = self.sigma0
+        gmax0 = float(np.max(np.linalg.norm(f.gamma, axis=1))) if f.n else 0.0
+        if f.n:
+            if self.settings.integrator == "euler":
+                self._euler(dt_s, t0)
+            else:
+                self._rk3(dt_s, t0)
+            self._after_step(t0 + dt_s)
+        f.meta["step"] = float(self.step_count + 1)
+        f.meta["t_s"] = t0 + dt_s
+        self._check(gmax0)
+
+    def _euler(self, dt, t0):
+        f = self.field
+        free = ~f.static
+        self._evaluate_field(t0)
+        dg = f.view("dgdt_s")
+        dsig = f.view("dsdt_s")
+        self._rates(dg, dsig)
+        f.x[free] += dt * f.u[free]
+        f.gamma[free] += dt * dg[free]
+        f.sigma[free] += dt * dsig[free]
+
+    def _rk3(self, dt, t0):
+        f = self.field
+        free = ~f.static
+        qx = f.view("dxdt_s")
+        qg = f.view("dgdt_s")
+        qs = f.view("dsdt_s")
+        dg = np.empty((f.n, 3))
+        dsig = np.empty(f.n)
+        for a, b, c in zip(_RK3_A, _RK3_B, _RK3_C, strict=True):
+            self._evaluate_field(t0 + c * dt)
+            self._rates(dg, dsig)
+            qx[...] = a * qx + dt * f.u
+            qg[...] = a * qg + dt * dg
+            qs[...] = a * qs + dt * dsig
+            f.x[free] += b * qx[free]
+            f.gamma[free] += b * qg[free]
+            f.sigma[free] += b * qs[free]
+
+    def _after_step(self, t1):
+        f = self.field
+        s = self.settings
+        if s.relaxation != "none" and (self.step_count + 1) % s.relax_every == 0:
+            self._evaluate_field(t1)
+            equations.relax(f.static, f.gamma, f.J, s.rlxf, s.relaxation == "pedrizzetti_corrected")
+        self.last_reset_info = None
+        if s.viscous == "core_spreading":
+            free = ~f.static
+            sig0 = self.sigma0
+            if np.any(free) and np.max(f.sigma[free]) >= s.beta * sig0:
+                idx = np.flatnonzero(free)
+                g_new, info = viscous.rbf_refit(f.x[idx], f.gamma[idx], f.sigma[idx], sig0,
+                                                self.kernel_id, s.rbf_tol, s.rbf_max_iter)
+                f.gamma[idx] = g_new
+                f.sigma[idx] = sig0
+                self.last_reset_info = info
+
+    def _check(self, gmax0):
+        f = self.field
+        if f.n == 0:
+            return
+        bad = ~(np.all(np.isfinite(f.x), axis=1) & np.all(np.isfinite(f.gamma), axis=1)
+                & np.isfinite(f.sigma) & (f.sigma > 0.0))
+        gnorm = np.linalg.norm(f.gamma, axis=1)
+        step = self.step_count
+        if np.any(bad):
+            i = int(np.flatnonzero(bad)[0])
+            raise VPMBlowUp(
+                f"VPM blew up at step {step} (t = {self.t_s:.6g} s): {int(bad.sum())} of {f.n} "
+                f"particles non-finite; first is #{i} at x = {f.x[i].tolist()}, "
+                f"Γ = {f.gamma[i].tolist()}, σ = {f.sigma[i]:.6g}")
+        i = int(np.argmax(gnorm))
+        if gmax0 > 0.0 and gnorm[i] > self.settings.blowup_growth * gmax0:
+            raise VPMBlowUp(
+                f"VPM blew up at step {step} (t = {self.t_s:.6g} s): max|Γ| grew from "
+                f"{gmax0:.6g} to {gnorm[i]:.6g} m^3/s in one step (limit x"
+                f"{self.settings.blowup_growth:g}); worst particle #{i} at "
+                f"x = {f.x[i].tolist()}, σ = {f.sigma[i]:.6g}")
+
+    # ---------------------------------------------------------------- diagnostics
+    def diagnostics(self) -> dict:
+        """Figures of the field (all particles; ω from the last evaluated J).
+
+        Returns
+        -------
+        dict
+            ``total_vorticity`` Σ Γ (3,) [m^3/s], ``linear_impulse`` ½ Σ x × Γ (3,) [m^4/s],
+            ``enstrophy`` Σ Γ·ω(x_p) ≈ ∫ ω·ω dV [m^3/s^2], ``max_gamma`` max|Γ| [m^3/s],
+            ``n`` (particles), ``n_static``.
+        """
+        return field_diagnostics(self.field)
+
+
+def field_diagnostics(field: ParticleField) -> dict:
+    """Diagnostics of a particle field (see ``VPMSolver.diagnostics``)."""
+    x, g, J = field.x, field.gamma, field.J
+    w = np.stack([J[:, 2, 1] - J[:, 1, 2], J[:, 0, 2] - J[:, 2, 0], J[:, 1, 0] - J[:, 0, 1]],
+                 axis=1)
+    return {
+        "total_vorticity": g.sum(axis=0),
+        "linear_impulse": 0.5 * np.cross(x, g).sum(axis=0),
+        "enstrophy": float(np.einsum("ij,ij->", g, w)),
+        "max_gamma": float(np.max(np.linalg.norm(g, axis=1))) if field.n else 0.0,
+        "n": field.n,
+        "n_static": field.n_static,
+    }
