@@ -1,0 +1,292 @@
+"""Load a scenario: find it, read it, include, override, validate everything, report all at once.
+
+``load_scenario(ref, overrides)`` runs these phases and raises one :class:`ConfigError` with every
+problem found in any of them (a broken phase only stops what depends on it):
+
+1. find the file: a path, else a packaged scenario ``vortexhub/configs/<ref>.yaml``;
+2. read the YAML (syntax errors, duplicate keys), resolve ``include:`` files;
+3. apply ``--set`` overrides;
+4. validate the top level (``case``, ``run``, ``connect``, unknown keys);
+5. for each plugin (``engine:`` adds ``aero: {use: engine}``; ``log: {use: mcap}`` is added unless
+   disabled): validate its entry, load its class (unknown ``use`` -> closest installed name) and
+   validate its ``config:`` block with the class's ``Config`` model; ``engine:`` is validated with
+   :class:`vortexhub.core.config.engine.EngineSettings` when that module exists.
+
+A ``use: module:Class`` may name a module in the scenario's folder (appended to ``sys.path``).
+Plugin ``Config`` models and ``EngineSettings`` are validated with the pydantic context
+``{"base_dir": <folder of the scenario file>, "scenario_file": <path>}`` so that a validator can
+resolve a relative file name against the scenario's folder.
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+from collections.abc import Sequence
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel, ValidationError
+
+from vortexhub.core.config.errors import (
+    ConfigError,
+    ConfigProblem,
+    did_you_mean,
+    format_path,
+    problems_from_validation_error,
+)
+from vortexhub.core.config.model import PluginEntry, Scenario
+from vortexhub.core.config.overrides import apply_overrides
+from vortexhub.core.config.plugins import installed_plugins, is_observer, load_plugin_class
+from vortexhub.core.config.scenario import PluginSettings, ScenarioSettings
+from vortexhub.core.config.yamlio import load_yaml_file, resolve_includes
+
+__all__ = ["configs_root", "find_scenario", "load_scenario", "packaged_scenarios"]
+
+ENGINE_PLUGIN = ("aero", "engine")  # plugin name and `use` created by an `engine:` block
+DEFAULT_LOGGER = ("log", "mcap")  # plugin name and `use` added unless `log: {enabled: false}`
+
+
+def configs_root() -> Path:
+    """Folder of the packaged scenarios (``importlib.resources.files("vortexhub.configs")``)."""
+    return Path(str(resources.files("vortexhub.configs")))
+
+
+def packaged_scenarios() -> dict[str, Path]:
+    """Scenario files shipped in ``vortexhub.configs``: ``{name: path}``, sorted by name."""
+    root = configs_root()
+    found = {}
+    for entry in root.iterdir():
+        if entry.name.endswith((".yaml", ".yml")) and entry.is_file():
+            found[entry.name.rsplit(".", 1)[0]] = entry
+    return dict(sorted(found.items()))
+
+
+def find_scenario(ref: str | Path) -> Path:
+    """Path of a scenario: ``ref`` itself if it is a file, else a packaged scenario of that name.
+
+    Raises
+    ------
+    ConfigError
+        If neither exists (with the closest packaged name).
+    """
+    path = Path(ref)
+    if path.is_file():
+        return path
+    packaged = packaged_scenarios()
+    name = path.name.rsplit(".", 1)[0] if path.suffix in (".yaml", ".yml") else path.name
+    if len(path.parts) == 1 and name in packaged:
+        return packaged[name]
+    choices = ", ".join(packaged) or "none"
+    raise ConfigError([ConfigProblem(str(ref), "", f"no such file or packaged scenario"
+                                                   f"{did_you_mean(name, packaged)}; packaged "
+                                                   f"scenarios: {choices}")])
+
+
+def _origin_lookup(origins: dict):
+    def origin_of(parts: Sequence) -> str | None:
+        for n in range(len(parts), 0, -1):
+            found = origins.get(tuple(parts[:n]))
+            if found is not None:
+                return found
+        return None
+
+    return origin_of
+
+
+def _validate_block(model: type[BaseModel], data: Any, prefix: tuple, file: str, origin_of,
+                    context: dict) -> tuple[Any, list[ConfigProblem]]:
+    """Validate ``data`` with ``model``; also reject unknown top-level keys if it allows extras."""
+    problems = []
+    if isinstance(data, dict) and model.model_config.get("extra") != "forbid":
+        known = set(model.model_fields) | {f.alias for f in model.model_fields.values() if f.alias}
+        for key in data:
+            if key not in known:
+                where = [*prefix, key]
+                problems.append(ConfigProblem(origin_of(where) or file, format_path(where),
+                                              f"unknown key{did_you_mean(key, known)}"))
+    try:
+        return model.model_validate(data, context=context), problems
+    except ValidationError as exc:
+        return None, problems + problems_from_validation_error(exc, file, prefix, model,
+                                                                origin_of, data)
+
+
+def _engine_model(file: str) -> tuple[type[BaseModel] | None, list[ConfigProblem]]:
+    try:
+        module = importlib.import_module("vortexhub.core.config.engine")
+    except ModuleNotFoundError as exc:
+        if exc.name == "vortexhub.core.config.engine":
+            return None, []
+        return None, [ConfigProblem(file, "engine", f"cannot load EngineSettings: {exc}")]
+    except Exception as exc:  # noqa: BLE001 - report a broken module as a config problem
+        return None, [ConfigProblem(file, "engine", f"cannot load EngineSettings: {exc!r}")]
+    return getattr(module, "EngineSettings", None), []
+
+
+_TUNING = {"period", "on_error", "enabled"}
+
+
+def _engine_tuning(raw: dict) -> Any:
+    """``plugins.aero`` next to an ``engine:`` block: a dict of period/on_error/enabled to apply
+    to the engine plugin, ``None`` if absent, or the raw entry if it says more than that."""
+    plugins = raw.get("plugins")
+    if raw.get("engine") is None or not isinstance(plugins, dict):
+        return None
+    entry = plugins.get(ENGINE_PLUGIN[0])
+    if entry is None:
+        return None
+    if isinstance(entry, dict) and set(entry) <= _TUNING:
+        return dict(entry)
+    return ("other", entry)
+
+
+def _plugin_entries(raw: dict) -> list[tuple[str, Any, tuple]]:
+    """(name, raw entry, key path) for every plugin, with the engine and the logger added."""
+    entries = []
+    engine = raw.get("engine")
+    plugins = raw.get("plugins") if isinstance(raw.get("plugins"), dict) else {}
+    if engine is not None:
+        entries.append((ENGINE_PLUGIN[0], {"use": ENGINE_PLUGIN[1], "config": engine},
+                        ("engine",)))
+    for name, entry in plugins.items():
+        if engine is not None and name == ENGINE_PLUGIN[0]:
+            continue  # reported in load_scenario
+        entries.append((name, entry, ("plugins", name)))
+    log_name, log_use = DEFAULT_LOGGER
+    if log_name in plugins and isinstance(plugins[log_name], dict):
+        for i, (name, entry, path) in enumerate(entries):
+            if name == log_name and "use" not in entry and entry.get("enabled", True) is not False:
+                entries[i] = (name, {"use": log_use, **entry}, path)
+    elif log_name not in plugins and log_use in installed_plugins():
+        entries.append((log_name, {"use": log_use}, ("plugins", log_name)))
+    return entries
+
+
+def _read(path: Path, overrides: Sequence[str]) -> tuple[dict, dict, list[ConfigProblem]]:
+    """Phases 2 and 3: the raw mapping with includes and overrides, its origins, problems."""
+    file = path.name
+    raw, problems = load_yaml_file(path, file)
+    if raw is None and not problems:
+        raw = {}  # an empty file: reported as a missing run: by validation
+    if raw is not None and not isinstance(raw, dict):
+        problems.append(ConfigProblem(file, "", "a scenario must be a mapping (key: value) at "
+                                                f"the top level (got {type(raw).__name__})"))
+        raw = None
+    if raw is None:
+        raise ConfigError(problems)
+    origins: dict = {}
+    raw = resolve_includes(raw, path.resolve(), file, path.parent.resolve(), origins, problems)
+    raw, found = apply_overrides(raw, overrides, origins)
+    if isinstance(raw.get("plugins"), dict):  # a YAML key `3:` is an int; names are strings
+        raw["plugins"] = {str(k): v for k, v in raw["plugins"].items()}
+    return raw, origins, problems + found
+
+
+def load_scenario(ref: str | Path, overrides: Sequence[str] = ()) -> Scenario:
+    """Load, override and validate a scenario; raise :class:`ConfigError` with every problem.
+
+    Parameters
+    ----------
+    ref : str or pathlib.Path
+        A YAML file, or the name of a packaged scenario (``swept_wing``).
+    overrides : sequence of str
+        ``KEY=VALUE`` strings (``run.dt=0.001``) applied before validation.
+
+    Returns
+    -------
+    Scenario
+        The validated scenario with each enabled plugin's class and validated config.
+    """
+    path = find_scenario(ref)
+    file = path.name
+    root = path.parent.resolve()
+    raw, origins, problems = _read(path, overrides)
+    origin_of = _origin_lookup(origins)
+    context = {"base_dir": root, "scenario_file": path.resolve()}
+    if str(root) not in sys.path:  # `use: module:Class` may name a module next to the scenario
+        sys.path.append(str(root))
+
+    top, found = _validate_block(ScenarioSettings, raw, (), file, origin_of, context)
+    problems += found
+    tuning = _engine_tuning(raw)
+    engine_tuning: dict = {}
+    if isinstance(tuning, dict):
+        where = ("plugins", ENGINE_PLUGIN[0])
+        checked, found = _validate_block(PluginSettings, {"use": ENGINE_PLUGIN[1], **tuning},
+                                         where, file, origin_of, context)
+        problems += found
+        if checked is not None:
+            engine_tuning = checked.model_dump(include=set(tuning))
+    elif tuning is not None:
+        where = ("plugins", ENGINE_PLUGIN[0])
+        problems.append(ConfigProblem(origin_of(where) or file, format_path(where),
+                                      f"'{ENGINE_PLUGIN[0]}' is the plugin made from the engine "
+                                      "block; only period, on_error and enabled may be set "
+                                      "here (rename this plugin otherwise)"))
+
+    entries: dict[str, PluginEntry] = {}
+    disabled: list[str] = []
+    engine_settings = None
+    for name, entry_raw, prefix in _plugin_entries(raw):
+        is_engine = prefix == ("engine",)
+        if is_engine and not isinstance(entry_raw["config"], dict):
+            continue  # `engine:` not a mapping: already reported by the top level
+        if is_engine:
+            settings, found = PluginSettings.model_validate({**entry_raw, **engine_tuning}), []
+        else:
+            settings, found = _validate_block(PluginSettings, entry_raw, prefix, file,
+                                              origin_of, context)
+        problems += found
+        if settings is None:
+            continue
+        if not settings.enabled:
+            disabled.append(name)
+            continue
+        use_path = prefix if is_engine else (*prefix, "use")
+        cls, message = load_plugin_class(settings.use)
+        if cls is None and is_engine and message.startswith("unknown plugin"):
+            message = (f"no aero engine installed: an engine: block needs the plugin "
+                       f"'{ENGINE_PLUGIN[1]}' ({message})")
+        if cls is None:
+            problems.append(ConfigProblem(origin_of(use_path) or file, format_path(use_path),
+                                          message))
+        config_prefix = prefix if is_engine else (*prefix, "config")
+        model = getattr(cls, "Config", None) if cls is not None else None
+        if is_engine:
+            engine_model, found = _engine_model(file)
+            problems += found
+            model = engine_model or model
+        config: Any = settings.config
+        if isinstance(model, type) and issubclass(model, BaseModel):
+            config, found = _validate_block(model, settings.config, config_prefix, file,
+                                            origin_of, context)
+            problems += found
+        elif cls is not None and settings.config:
+            problems.append(ConfigProblem(origin_of(config_prefix) or file,
+                                          format_path(config_prefix),
+                                          f"plugin '{settings.use}' takes no config keys"))
+        if is_engine:
+            engine_settings = config
+        if cls is None or config is None:
+            continue
+        role = "observer" if is_observer(cls) else "participant"
+        on_error = settings.on_error or ("disable" if role == "observer" else "abort")
+        entries[name] = PluginEntry(name=name, use=settings.use, cls=cls, config=config,
+                                    period=settings.period, on_error=on_error, role=role,
+                                    key_path=format_path(prefix))
+    if problems or top is None:
+        raise ConfigError(list(dict.fromkeys(problems)))  # same problem seen twice: once
+    return Scenario(
+        case=top.case or path.stem,
+        description=top.description,
+        run=top.run,
+        engine=engine_settings,
+        plugins=entries,
+        disabled=disabled,
+        connect=list(top.connect),
+        file=file,
+        path=path.resolve(),
+        overrides=list(overrides),
+    )

@@ -1,0 +1,201 @@
+"""Typed models of a scenario file (``docs/design.md`` §4).
+
+```yaml
+case: swept_wing                 # written to summary.json (default: the file name)
+description: Weber & Brebner 45 deg swept wing
+run: {name: swept_wing, dt: 0.002, steps: 200, output: {particles_every: 10, vtk_every: 10}}
+engine: {...}                    # the aero engine's settings -> plugin "aero" (use: engine)
+plugins:
+  fdm: {use: jsbsim, period: 1, on_error: abort, enabled: true, config: {...}}
+  log: {use: mcap}               # added by default; `log: {enabled: false}` turns it off
+connect:
+  - {from: ctrl/elevator_cmd, to: vehicle/tilt/elevator, delay: 1, start: 0.0}
+```
+
+Every model forbids unknown keys. The plugin ``config:`` blocks and the ``engine:`` block are
+validated by the models their owners declare (``Plugin.Config``, ``EngineSettings``) in
+:mod:`vortexhub.core.config.loader`, not here.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+__all__ = [
+    "ConnectionSettings",
+    "OutputSettings",
+    "PluginSettings",
+    "RunSettings",
+    "ScenarioSettings",
+    "StrictModel",
+]
+
+OnError = Literal["abort", "disable", "ignore"]
+
+_PLUGIN_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_\-]*$")
+
+
+class StrictModel(BaseModel):
+    """Base of every config model: unknown keys are errors, values are re-checked on change."""
+
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, populate_by_name=True)
+
+
+class OutputSettings(StrictModel):
+    """How often the heavy outputs are written, in base ticks.
+
+    Parameters
+    ----------
+    particles_every : int
+        Ticks between two publications of the particle field (``aero/particles``) and hence
+        between two point clouds in the log [ticks], >= 1.
+    vtk_every : int
+        Ticks between two VTK files of particles and surfaces [ticks]; 0 writes none.
+    """
+
+    particles_every: int = Field(10, ge=1)
+    vtk_every: int = Field(0, ge=0)
+
+
+class RunSettings(StrictModel):
+    """Time stepping of the run.
+
+    Parameters
+    ----------
+    name : str, optional
+        Run name, the stem of the run folder ``runs/<name>-<UTC stamp>/`` (default: the case).
+    dt : float
+        Base time step [s], > 0.
+    t_end : float, optional
+        Simulated duration [s], > 0; give exactly one of ``t_end`` and ``steps``.
+    steps : int, optional
+        Number of base ticks, >= 1.
+    output : OutputSettings
+        Output rates.
+    """
+
+    name: str | None = None
+    dt: float = Field(gt=0)
+    t_end: float | None = Field(None, gt=0)
+    steps: int | None = Field(None, ge=1)
+    output: OutputSettings = Field(default_factory=OutputSettings)
+
+    @field_validator("dt", "t_end")
+    @classmethod
+    def _finite(cls, value: float | None) -> float | None:
+        if value is not None and not math.isfinite(value):
+            raise ValueError(f"must be a finite number (got {value})")
+        return value
+
+    @field_validator("dt")
+    @classmethod
+    def _resolvable(cls, value: float) -> float:
+        if round(value * 1e9) < 1:
+            raise ValueError(f"must be at least 1 ns, the bus's time resolution (got {value})")
+        return value
+
+    @model_validator(mode="after")
+    def _one_duration(self) -> RunSettings:
+        if (self.t_end is None) == (self.steps is None):
+            given = "both" if self.steps is not None else "neither"
+            raise ValueError(f"give exactly one of t_end [s] or steps (got {given})")
+        return self
+
+    @property
+    def n_steps(self) -> int:
+        """Number of base ticks: ``steps``, or ``t_end / dt`` rounded up (1e-9 tolerance)."""
+        if self.steps is not None:
+            return self.steps
+        return max(1, math.ceil(self.t_end / self.dt - 1e-9))
+
+    @property
+    def dt_ns(self) -> int:
+        """Base time step [ns]."""
+        return round(self.dt * 1e9)
+
+
+class PluginSettings(StrictModel):
+    """One entry of ``plugins:``.
+
+    Parameters
+    ----------
+    use : str
+        Installed plugin name (entry point in group ``vortexhub.plugins``) or ``module:Class``.
+        Required unless ``enabled`` is false.
+    period : int, optional
+        Run every ``period`` base ticks (zero-order hold in between), >= 1; default: the
+        plugin's own ``PluginSpec.period``.
+    on_error : {'abort', 'disable', 'ignore'}, optional
+        What an exception does; default by role: participants ``abort``, observers ``disable``.
+    enabled : bool
+        ``false`` leaves the plugin out of the run.
+    config : dict
+        The plugin's own settings, validated by its ``Config`` model.
+    """
+
+    use: str | None = None
+    period: int | None = Field(None, ge=1)
+    on_error: OnError | None = None
+    enabled: bool = True
+    config: dict[str, Any] = Field(default_factory=dict)
+
+    @model_validator(mode="after")
+    def _use_given(self) -> PluginSettings:
+        if self.enabled and not self.use:
+            raise ValueError("'use' is required: an installed plugin name or module:Class")
+        return self
+
+
+class ConnectionSettings(StrictModel):
+    """One entry of ``connect:``: feed output ``from`` into input ``to``.
+
+    Parameters
+    ----------
+    from : str
+        Output signal name (``ctrl/elevator_cmd``).
+    to : str
+        Input signal name (``vehicle/tilt/elevator``).
+    delay : int
+        Delay in base ticks, >= 0; a delay of 1 or more breaks a feedthrough cycle.
+    start : float or list, optional
+        Value seen by ``to`` during the first ``delay`` ticks (default: the output's start).
+    """
+
+    source: str = Field(alias="from", min_length=1)
+    to: str = Field(min_length=1)
+    delay: int = Field(0, ge=0)
+    start: float | list[Any] | None = None
+
+
+class ScenarioSettings(StrictModel):
+    """The top level of a scenario file (plugin configs still raw)."""
+
+    case: str | None = None
+    description: str = ""
+    run: RunSettings
+    engine: dict[str, Any] | None = None
+    plugins: dict[str, dict[str, Any]] = Field(default_factory=dict)
+    connect: list[ConnectionSettings] = Field(default_factory=list)
+
+    @field_validator("plugins", "connect", mode="before")
+    @classmethod
+    def _empty_is_none(cls, value: Any, info: Any) -> Any:
+        """``plugins:`` or ``connect:`` with nothing under it means none."""
+        if value is None:
+            return {} if info.field_name == "plugins" else []
+        return value
+
+    @field_validator("plugins")
+    @classmethod
+    def _names(cls, value: dict[str, Any]) -> dict[str, Any]:
+        for name in value:
+            if not _PLUGIN_NAME.match(str(name)):
+                raise ValueError(
+                    f"plugin name {name!r} must start with a letter or '_' and contain only "
+                    "letters, digits, '_' and '-'"
+                )
+        return value
