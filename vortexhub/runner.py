@@ -24,7 +24,6 @@ import datetime as _dt
 import json
 import logging
 import math
-import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -215,12 +214,8 @@ def run_scenario(scenario: Scenario, out: str | Path | None = None,
                 except Exception as exc:  # noqa: BLE001
                     failures[name] = f"attach_summary() failed: {type(exc).__name__}: {exc}"
 
-    wall0 = time.perf_counter()
     try:
-        try:
-            report = bus.run(progress=progress, before_finalize=before_finalize)
-        except KeyboardInterrupt:
-            report = _interrupted(bus, before_finalize, wall0)
+        report = bus.run(progress=progress, before_finalize=before_finalize)
         summary = _summary(scenario, report, collected.get("figures", {}),
                            collected.get("failures", {}), run_dir, started)
         text = json.dumps(summary, indent=2, allow_nan=False)
@@ -229,20 +224,6 @@ def run_scenario(scenario: Scenario, out: str | Path | None = None,
         log.removeHandler(handler)
         handler.close()
     return RunResult(run_dir, report, summary)
-
-
-def _interrupted(bus: Bus, before_finalize: Callable[[RunReport], None],
-                 wall0: float) -> RunReport:
-    """Ctrl-C: collect the figures, finalize every plugin that was set up, report FAILED."""
-    report = bus._report(time.perf_counter() - wall0, "interrupted")  # the bus's own builder
-    report.status = Status.FAILED
-    try:
-        before_finalize(report)
-    finally:
-        bus.finalize("interrupted")
-    final = bus._report(time.perf_counter() - wall0, "interrupted")
-    final.status = Status.FAILED
-    return final
 
 
 def run(ref: str | Path, overrides: Sequence[str] = (), out: str | Path | None = None,

@@ -32,6 +32,7 @@ Failure policy::
     on_error = "disable" (observers' default):    the plugin is WARNING and is no longer called
                                                    (its outputs hold their last values)
     on_error = "ignore":                           the plugin is WARNING and keeps being called
+    KeyboardInterrupt: the run stops, is summarised and finalized, and is reported FAILED
     Terminate(msg) raised, or Status.TERMINATE returned by do_step: the plugin is TERMINATE; if
         asked in do_step the tick completes and the outputs at t_{k+1} are observed, then stop
     finalize always runs, in reverse order, for every plugin whose setup was called; an
@@ -160,6 +161,7 @@ class Bus:
         self._disabled: set[str] = set()
         self._stop: str | None = None
         self._abort = False
+        self._interrupted = False
 
     # ------------------------------------------------------------------ build
     def build(self) -> Wiring:
@@ -227,16 +229,22 @@ class Bus:
         wall0 = time.perf_counter()
         if self.wiring is None:
             self.build()
-        self.start(shared)
-        while self._stop is None and self.tick <= self.steps:
-            self.step()
-            if progress is not None:
-                progress(self.tick - 1, (self.tick - 1) * self.dt_ns, self.values)
+        try:
+            self.start(shared)
+            while self._stop is None and self.tick <= self.steps:
+                self.step()
+                if progress is not None:
+                    progress(self.tick - 1, (self.tick - 1) * self.dt_ns, self.values)
+        except KeyboardInterrupt:  # Ctrl-C: still summarise and finalize, report FAILED
+            self._stop = "interrupted"
+            self._interrupted = True
         reason = self._stop or "completed"
         report = self._report(time.perf_counter() - wall0, reason)
-        if before_finalize is not None:
-            before_finalize(report)
-        self.finalize(reason)
+        try:
+            if before_finalize is not None:
+                before_finalize(report)
+        finally:
+            self.finalize(reason)
         return self._report(time.perf_counter() - wall0, reason)
 
     def start(self, shared: dict | None = None) -> None:
@@ -415,6 +423,8 @@ class Bus:
             plugins[name] = PluginReport(name, self.specs[name].role.value,
                                          self.status.get(name, Status.OK), msg, err)
         status = max([r.status for r in plugins.values()], default=Status.OK)
+        if self._interrupted:
+            status = Status.FAILED
         steps = max(min(self.tick - 1, self.steps), 0)
         return RunReport(status, steps, steps * self.dt_ns, wall_s, reason, plugins,
                          list(self.errors), list(self.trace))
