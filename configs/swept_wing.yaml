@@ -1,0 +1,21 @@
+# Weber & Brebner 45-degree swept wing, AR 5, alpha = 4.2 deg, V = 49.7 m/s, rho = 0.93 kg/m^3,
+# the wing flying through still air: lifting line (100 spanwise elements) in a VPM wake
+# (rVPM, transposed stretching, Pedrizzetti relaxation, RK3), 40 steps of a quarter chord,
+# so the wake is 2 spans long at the end.
+# Reference (Weber & Brebner 1958, Table 4B): CL = 0.238, CD = 0.005 (pressure drag, no
+# friction); FLOWUnsteady (rVPM + VLM): CL 0.235, CD 0.0050.
+# Steady case: the starting vortex is not shed (wake.shed_starting: false), so the wake behaves
+# as if it had always been there and CL settles within ~1.5 spans of travel instead of
+# creeping up as the starting vortex recedes (~1/distance^2). benchmarks/swept_wing.py also
+# runs the impulsive start.
+case: swept_wing
+description: Weber & Brebner 45 deg swept wing at 4.2 deg, lifting line in a VPM wake
+run: {name: swept_wing, dt: 0.0025, steps: 40}
+engine:
+  rho: 0.93
+  state: {v_N: [49.7, 0.0, 0.0], euler_deg: [0.0, 4.2, 0.0]}
+  vehicle: {include: vehicles/weber_wing.yaml}
+  wake: {p_per_step: 1, overlap: 2.0, shed_starting: false}
+  vpm: {integrator: rk3, relaxation: pedrizzetti, evaluator: {mode: auto, accuracy: 1.0e-4}}
+plugins:
+  monitor: {use: monitors}

@@ -1,0 +1,150 @@
+"""Settings of the aero engine node (the scenario's ``engine:`` block).
+
+```yaml
+engine:
+  rho: 0.93                                   # air density [kg/m^3]
+  freestream_N: [0, 0, 0]                     # wind [m/s] (still air: the vehicle moves)
+  state: {v_N: [49.7, 0, 0], euler_deg: [0, 4.2, 0]}   # used where no driver publishes one
+  vehicle: {include: vehicles/weber_wing.yaml}
+  wake: {p_per_step: 1, overlap: 2.0, sigma_surface: 0.124, max_length: 4.0}
+  lattice: {relaxation: 1.0}
+  vpm: {...}                                  # vortexhub.core.config.vpm.VPMSettings
+```
+
+Without ``vehicle`` the engine runs the VPM alone on its initial particle fields.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from vortexhub.core.config.vehicle import VehicleConfig
+from vortexhub.core.config.vpm import VPMSettings
+
+Vec3 = tuple[float, float, float]
+
+
+class RingField(BaseModel):
+    """A vortex ring discretised into particles (``vortexhub.core.vpm.init_fields``)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    type: Literal["ring"] = "ring"
+    radius: float = Field(gt=0, description="ring radius R [m]")
+    core_radius: float = Field(gt=0, description="core radius a [m]")
+    circulation: float = Field(description="circulation Γ [m^2/s]")
+    center: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    axis: tuple[float, float, float] = (1.0, 0.0, 0.0)
+    n_azimuth: int = Field(default=100, ge=8)
+    n_layers: int = Field(default=1, ge=0)
+
+
+class StateSettings(BaseModel):
+    """Vehicle state used when no plugin publishes ``vehicle/*`` (constant in time).
+
+    Parameters
+    ----------
+    position_N : tuple of float
+        [m]
+    euler_deg : tuple of float
+        Roll, pitch, yaw (3-2-1) [deg].
+    v_N : tuple of float
+        [m/s]
+    omega_B : tuple of float
+        [rad/s]
+    """
+
+    model_config = ConfigDict(extra="forbid")
+
+    position_N: Vec3 = (0.0, 0.0, 0.0)
+    euler_deg: Vec3 = (0.0, 0.0, 0.0)
+    v_N: Vec3 = (0.0, 0.0, 0.0)
+    omega_B: Vec3 = (0.0, 0.0, 0.0)
+
+
+class WakeSettings(BaseModel):
+    """Shedding of the surfaces' wake into the particle field.
+
+    Parameters
+    ----------
+    p_per_step : int
+        Trailing particles per trailing-edge node and step.
+    overlap : float
+        Core size of shed particles over the length of wake each stands for (σ = λ Δl), used
+        where ``sigma`` is not given [1].
+    sigma : float, optional
+        Fixed core size of shed particles [m] (FLOWUnsteady's ``sigma_vpm_overwrite``).
+    sigma_surface : float, optional
+        Core size of the embedded (static) particles carrying the surface circulation [m];
+        default 5% of the reference span (FLOWUnsteady's ``sigma_vlm_surf = 0.05 b``).
+    shed_starting : bool
+        Shed the starting vortex on the first step.
+    max_length : float, optional
+        Remove particles more than this far behind the vehicle's reference point, measured
+        along the flight path [m] (bounds the particle count of long runs).
+    min_gamma : float
+        Trailing nodes and strips whose circulation (change) is at most this shed nothing
+        [m^2/s].
+    """
+
+    model_config = ConfigDict(extra="forbid")
+
+    p_per_step: int = Field(default=1, ge=1, le=10)
+    overlap: float = Field(default=2.0, gt=0)
+    sigma: float | None = Field(default=None, gt=0)
+    sigma_surface: float | None = Field(default=None, gt=0)
+    shed_starting: bool = True
+    max_length: float | None = Field(default=None, gt=0)
+    min_gamma: float = Field(default=0.0, ge=0)
+
+
+class LatticeSettings(BaseModel):
+    """Vortex-lattice solve.
+
+    Parameters
+    ----------
+    relaxation : float
+        Γ = r Γ_solved + (1 - r) Γ_previous (FLOWUnsteady's ``vlm_rlx``; 1 = none).
+    core : float
+        Core of the lattice's vortex segments relative to their length [1].
+    """
+
+    model_config = ConfigDict(extra="forbid")
+
+    relaxation: float = Field(default=1.0, gt=0, le=1)
+    core: float = Field(default=1e-6, gt=0, lt=0.5)
+
+
+class EngineSettings(BaseModel):
+    """The aero engine: VPM wake, vehicle and lifting surfaces, initial fields, output rates."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    rho: float = Field(default=1.225, gt=0, description="air density [kg/m^3]")
+    freestream_N: Vec3 = (0.0, 0.0, 0.0)
+    reference_speed: float | None = Field(
+        default=None, gt=0, description="speed for the coefficients [m/s] (default: airspeed)")
+    state: StateSettings = Field(default_factory=StateSettings)
+    vehicle: VehicleConfig | None = None
+    wake: WakeSettings = Field(default_factory=WakeSettings)
+    lattice: LatticeSettings = Field(default_factory=LatticeSettings)
+
+    vpm: VPMSettings = Field(default_factory=VPMSettings)
+    initial_field: list[RingField] = Field(default_factory=list)
+    particles_every: int = Field(default=1, ge=1,
+                                 description="publish aero/particles every N ticks")
+
+    @model_validator(mode="after")
+    def _one_freestream(self) -> EngineSettings:
+        """The wake is convected by the same freestream the surfaces see."""
+        vpm_u = self.vpm.freestream_N
+        if vpm_u is None:
+            if any(self.freestream_N):
+                self.vpm = self.vpm.model_copy(update={"freestream_N": self.freestream_N})
+        elif tuple(vpm_u) != tuple(self.freestream_N):
+            raise ValueError(f"vpm.freestream_N {list(vpm_u)} differs from freestream_N "
+                             f"{list(self.freestream_N)}; give the freestream once, as "
+                             "engine.freestream_N")
+        return self

@@ -1,0 +1,166 @@
+"""The aero engine node on the bus: one FLOWUnsteady step per tick.
+
+Step order (DESIGN.md section 5); the VPM-only mode (no vehicle) runs step 7 only:
+
+1. move the geometry to the vehicle state; tilt the tilting systems; rotate the rotors
+2. kinematic velocity of every control point from its displacement over the step
+3. shed trailing-circulation particles from every wake-shedding edge
+4. solve every lifting surface with freestream + VPM-induced + kinematic velocity
+5. shed unsteady-loading particles from the change in circulation
+6. loads: Kutta-Joukowski + unsteady term + parasitic drag from polars
+7. advance the particle field (convection, stretching, diffusion, relaxation; RK3)
+
+Timing on the bus: steps 1-6 run once per tick at t_k, on the first of ``get_outputs`` and
+``do_step`` (with the vehicle inputs of t_k), so the loads published at t_k belong to the
+state at t_k (feedthrough); step 7 runs in ``do_step`` and takes the wake to t_k+1. The vehicle
+inputs are optional: where no plugin publishes them, the vehicle flies the ``engine.state`` of
+the scenario at constant velocity and body rates (``position_N = p0 + v_N t``,
+``q_NB = q0 ⊗ exp(omega_B t / 2)``).
+The surface part lives in :mod:`vortexhub.core.engine.surfaces`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from vortexhub.core.bus import Plugin, PluginSpec, SetupContext, Signal
+from vortexhub.core.bus.time import to_s
+from vortexhub.core.config.engine import EngineSettings
+from vortexhub.core.config.vehicle import build_vehicle
+from vortexhub.core.engine.outputs import vehicle_figures, wind_axes
+from vortexhub.core.engine.signals import STATE_INPUTS, surface_inputs, surface_outputs
+from vortexhub.core.engine.surfaces import CouplingOptions, SurfaceCoupling
+from vortexhub.core.kinematics.frames import quat_from_euler, quat_integrate, rotate_B_to_N
+from vortexhub.core.kinematics.vehicle import VehicleState
+from vortexhub.core.vpm.field import ParticleField
+from vortexhub.core.vpm.solver import VPMSolver
+
+PARTICLES = Signal("aero/particles", "1", (-1, 7), frame="N", start=None,
+                   doc="particle field rows: x, y, z [m], Γx, Γy, Γz [m^3/s], σ [m]")
+N_PARTICLES = Signal("aero/n_particles", "1", (), doc="number of particles in the field")
+
+
+def default_state(cfg: EngineSettings) -> VehicleState:
+    """The engine's vehicle state where no driver publishes one."""
+    s = cfg.state
+    return VehicleState(np.array(s.position_N), quat_from_euler(np.radians(s.euler_deg)),
+                        np.array(s.v_N), np.array(s.omega_B))
+
+
+class AeroEngine(Plugin):
+    """Aero engine: VPM wake and lifting surfaces, one FLOWUnsteady step per tick."""
+
+    Config = EngineSettings
+
+    def __init__(self, name: str, config=None):
+        super().__init__(name, config)
+        self.vehicle = build_vehicle(self.config.vehicle) if self.config.vehicle else None
+        self._state0 = default_state(self.config)
+
+    def spec(self) -> PluginSpec:
+        outputs = [PARTICLES, N_PARTICLES]
+        inputs: list[Signal] = []
+        feed = {s.name: False for s in outputs}
+        if self.vehicle is not None:
+            inputs = surface_inputs(self.vehicle, self._state0)
+            extra = surface_outputs(self.vehicle)
+            outputs += extra
+            feed.update({s.name: True for s in extra})
+        return PluginSpec(inputs=inputs, outputs=outputs, feedthrough=feed,
+                          doc=self.doc_line())
+
+    def setup(self, ctx: SetupContext) -> None:
+        self.ctx = ctx
+        self.field = ParticleField()
+        if self.config.initial_field:
+            from vortexhub.core.vpm.init_fields import vortex_ring
+        for ring in self.config.initial_field:
+            x, gamma, sigma, vol = vortex_ring(
+                radius=ring.radius, core_radius=ring.core_radius, circulation=ring.circulation,
+                center=ring.center, axis=ring.axis, n_azimuth=ring.n_azimuth,
+                n_layers=ring.n_layers)
+            self.field.add(x, gamma, sigma, vol)
+        self.solver = VPMSolver(self.config.vpm, self.field)
+        self._published: np.ndarray | None = None
+        self._inputs: dict[str, np.ndarray] = {}
+        self.coupling = None
+        if self.vehicle is not None:
+            c = self.config
+            w = c.wake
+            self.coupling = SurfaceCoupling(self.vehicle, CouplingOptions(
+                rho=c.rho, u_inf_N=c.freestream_N, p_per_step=w.p_per_step, overlap=w.overlap,
+                sigma=w.sigma, sigma_surface=w.sigma_surface, shed_starting=w.shed_starting,
+                max_length=w.max_length, min_gamma=w.min_gamma,
+                relaxation=c.lattice.relaxation, core=c.lattice.core), self.solver)
+            ctx.shared["vehicle"] = self.vehicle
+        self._figures: dict = {}
+        self._solved_tick = -1
+        self._driven = {name: name in ctx.signals for name in STATE_INPUTS}
+
+    def initialize(self, t_ns: int) -> None:
+        self._tick = 0
+        self._t_ns = t_ns
+
+    def set_inputs(self, inputs) -> None:
+        self._inputs = dict(inputs)
+
+    def _state(self) -> VehicleState:
+        """Vehicle state at t_k: the inputs, or the default state flown at constant rates."""
+        s0, t = self._state0, to_s(self._t_ns)
+        vals = {}
+        for name, default in zip(STATE_INPUTS, (s0.position_N, s0.q_NB, s0.v_N, s0.omega_B),
+                                 strict=True):
+            vals[name] = self._inputs.get(name, default) if self._driven[name] else default
+        if not self._driven["vehicle/position_N"]:
+            vals["vehicle/position_N"] = s0.position_N + vals["vehicle/v_N"] * t
+        if not self._driven["vehicle/q_NB"]:
+            vals["vehicle/q_NB"] = quat_integrate(s0.q_NB, vals["vehicle/omega_B"], t)
+        return VehicleState(*(vals[n] for n in STATE_INPUTS))
+
+    def _solve(self) -> None:
+        """Steps 1-6 at the current tick (once)."""
+        if self.coupling is None or self._solved_tick == self._tick:
+            return
+        state = self._state()
+        tilts = {s.name: float(self._inputs.get(f"vehicle/tilt/{s.name}", 0.0))
+                 for s in self.vehicle.tilting}
+        dt = to_s(self.ctx.dt_ns * self.ctx.period)
+        res = self.coupling.solve(to_s(self._t_ns), dt, state, tilts)
+        axes = wind_axes(state, np.asarray(self.config.freestream_N), self.config.rho,
+                         self.config.reference_speed)
+        self._figures = vehicle_figures(self.vehicle, state, res.lattice, res.gamma, res.loads,
+                                        axes)
+        self._axes, self._state_k = axes, state
+        self._solved_tick = self._tick
+
+    def get_outputs(self):
+        self._solve()
+        n = self.field.n
+        if self._published is None or self._tick % self.config.particles_every == 0:
+            self._published = np.hstack([self.field.x, self.field.gamma,
+                                         self.field.sigma[:, None]])
+        out = {"aero/particles": self._published, "aero/n_particles": float(n)}
+        out.update(self._figures)
+        return out
+
+    def do_step(self, t_ns: int, dt_ns: int):
+        self._t_ns = t_ns
+        if self.coupling is None:
+            self.solver.step(to_s(dt_ns), to_s(t_ns))
+        else:
+            self._solve()
+            st = self._state_k
+            flight = rotate_B_to_N(st.q_NB, -self._axes.drag_B)
+            self.coupling.advance(to_s(t_ns), to_s(dt_ns), self.vehicle.reference_point_N(st),
+                                  flight)
+        self._tick += 1
+        self._t_ns = t_ns + dt_ns
+
+    def summary(self) -> dict[str, float]:
+        diag = self.solver.diagnostics()
+        out = {"n_particles": float(self.field.n),
+               "enstrophy": float(diag.get("enstrophy", np.nan))}
+        if self._figures:
+            for k in ("CL", "CD", "CY", "Cm"):
+                out[f"final_{k}"] = float(self._figures[f"aero/{k}"])
+        return out

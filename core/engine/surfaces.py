@@ -1,0 +1,193 @@
+"""Lifting surfaces coupled to the particle wake: steps 1-6 and the embedding of step 7.
+
+One call of :meth:`SurfaceCoupling.solve` at t_k (DESIGN.md §5):
+
+1. place the surfaces at the vehicle state, tilting systems at their angles;
+2. kinematic velocity of control points, bound-segment midpoints and trailing-edge nodes from
+   their displacement since t_(k-1) (Eq. 7; on the first step the previous position is the
+   state extrapolated back by dt);
+3. shed the trailing circulation of the previous solution over the gap the trailing edge has
+   opened (:mod:`vortexhub.core.aero.shedding`);
+4. solve the lattice for no flow through, (u_lattice + u_inf + u_VPM + u_kin)·n = 0, with the
+   velocity of the free particles at the control points (``VPMSolver.induced_velocity``); the
+   lattice's own vorticity (bound vortices and trailing legs of every surface, canard on wing
+   included) enters through the influence matrix, so it is not also taken from particles;
+5. shed the unsteady circulation Γ_k - Γ_(k-1) (the starting vortex on the first step);
+6. loads (:mod:`vortexhub.core.aero.forces`) with the local effective velocity at the bound
+   segments.
+
+:meth:`SurfaceCoupling.advance` is step 7: the lattice segments are embedded as static particles
+(actuator line, core ``sigma_surface``), the particle field is advanced, the static particles
+are removed and the wake is trimmed to ``max_length``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from vortexhub.core.aero.forces import StripLoads, lattice_loads
+from vortexhub.core.aero.lattice import Lattice, build_lattice
+from vortexhub.core.aero.shedding import trailing_particles, unsteady_particles, wake_gap
+from vortexhub.core.kinematics.systems import kinematic_velocity
+from vortexhub.core.kinematics.vehicle import Vehicle, VehicleState
+
+__all__ = ["CouplingOptions", "SurfaceCoupling", "SurfaceStep"]
+
+
+@dataclass(frozen=True)
+class CouplingOptions:
+    """Numbers of the coupling (see ``vortexhub.core.config.engine``)."""
+
+    rho: float = 1.225
+    u_inf_N: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    p_per_step: int = 1
+    overlap: float = 2.0
+    sigma: float | None = None
+    sigma_surface: float | None = None
+    shed_starting: bool = True
+    max_length: float | None = None
+    min_gamma: float = 0.0
+    relaxation: float = 1.0
+    core: float = 1e-6
+
+
+@dataclass
+class SurfaceStep:
+    """Result of one solve at t_k.
+
+    Attributes
+    ----------
+    lattice : Lattice
+        Lattice in N at t_k.
+    gamma : numpy.ndarray
+        Ring circulations [m^2/s].
+    loads : StripLoads
+        Strip forces in N.
+    n_shed : int
+        Particles shed at this step.
+    """
+
+    lattice: Lattice
+    gamma: np.ndarray
+    loads: StripLoads
+    n_shed: int
+
+
+class SurfaceCoupling:
+    """The vehicle's lifting surfaces and their shedding into a VPM particle field.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    options : CouplingOptions
+    solver : vortexhub.core.vpm.solver.VPMSolver
+        Its ``field`` receives the shed particles.
+    """
+
+    def __init__(self, vehicle: Vehicle, options: CouplingOptions, solver):
+        self.vehicle = vehicle
+        self.opt = options
+        self.solver = solver
+        self.u_inf = np.asarray(options.u_inf_N, dtype=float)
+        self._names = vehicle.surface_names
+        self._eta = [s.mesh.eta_nodes for s in vehicle.surfaces]
+        self._chords = [s.mesh.chord_strip for s in vehicle.surfaces]
+        self._shed = [s.shed_wake for s in vehicle.surfaces]
+        self._polars = []
+        for s in vehicle.surfaces:
+            self._polars += [s.polar] * s.mesh.n_span
+        self.gamma_prev: np.ndarray | None = None
+        self.nodes_prev: list[np.ndarray] | None = None
+        self.last: SurfaceStep | None = None
+        ref = vehicle.reference
+        self.sigma_surface = options.sigma_surface or 0.05 * ref.span
+
+    def lattice(self, nodes: list[np.ndarray]) -> Lattice:
+        """Lattice of node arrays (one per surface, vehicle order)."""
+        return build_lattice(nodes, self._names, self._eta, self._chords, self._shed,
+                             eps=self.opt.core)
+
+    def _add(self, x, gamma, length) -> int:
+        if x.shape[0] == 0:
+            return 0
+        if self.opt.sigma is not None:
+            sigma = np.full(x.shape[0], self.opt.sigma)
+        else:
+            sigma = np.maximum(self.opt.overlap * length, 1e-9)
+        self.solver.field.add(x, gamma, sigma)
+        return x.shape[0]
+
+    def solve(self, t: float, dt: float, state: VehicleState,
+              tilts: dict[str, float] | None = None) -> SurfaceStep:
+        """Steps 1-6 at t_k for a vehicle state and tilt angles [rad] (see module docstring)."""
+        nodes = self.vehicle.place(state, tilts)
+        first = self.nodes_prev is None
+        if first:
+            self.nodes_prev = self.vehicle.place(state.extrapolated(-dt), tilts)
+        lat = self.lattice(nodes)
+        lat_prev = self.lattice(self.nodes_prev)
+        u_kin_cp = kinematic_velocity(lat.cp, lat_prev.cp, dt)
+        u_kin_bm = kinematic_velocity(lat.bound_mid, lat_prev.bound_mid, dt)
+        n_shed = 0
+        g_prev = self.gamma_prev if self.gamma_prev is not None else np.zeros(lat.n_elem)
+        gap = wake_gap(lat.te, lat_prev.te, self.u_inf, dt)
+        if not first:
+            x, g, ln = trailing_particles(lat, g_prev, gap, self.opt.p_per_step,
+                                          self.opt.min_gamma)
+            n_shed += self._add(x, g, ln)
+        n = lat.n_elem
+        targets = np.concatenate([lat.cp, lat.bound_mid])
+        if self.solver.field.n > 0:
+            u_vpm = self.solver.induced_velocity(targets)
+        else:
+            u_vpm = np.zeros_like(targets)
+        u_cp = self.u_inf + u_vpm[:n] + u_kin_cp
+        A = lat.normalwash_matrix()
+        gamma = np.linalg.solve(A, -np.sum(u_cp * lat.normal, axis=1))
+        if self.opt.relaxation < 1.0 and not first:
+            r = self.opt.relaxation
+            gamma = r * gamma + (1.0 - r) * g_prev
+        if not first or self.opt.shed_starting:
+            # the unsteady particles start at the trailing edge; step 7 carries them off
+            x, g, ln = unsteady_particles(lat, gamma, g_prev, min_dgamma=self.opt.min_gamma)
+            ln = np.full(x.shape[0], np.median(np.linalg.norm(gap[lat.te_shed], axis=1))
+                         if lat.te_shed.any() else 0.0)
+            n_shed += self._add(x, g, ln)
+        v_loc = self.u_inf + u_vpm[n:] + u_kin_bm + lat.velocity(lat.bound_mid, gamma)
+        loads = lattice_loads(lat, gamma, None if first else g_prev, dt, v_loc, self.opt.rho,
+                              self._polars)
+        self.last = SurfaceStep(lat, gamma, loads, n_shed)
+        self._pending = (nodes, gamma)
+        return self.last
+
+    def advance(self, t: float, dt: float, reference_N: np.ndarray | None = None,
+                flight_dir_N: np.ndarray | None = None) -> None:
+        """Step 7: embed the surfaces as static particles, advance the field, trim the wake.
+
+        Parameters
+        ----------
+        t, dt : float
+            Time t_k and step [s].
+        reference_N : numpy.ndarray, optional
+            Vehicle reference point [m] for the wake trimming.
+        flight_dir_N : numpy.ndarray, optional
+            Unit direction of flight relative to the air, for the wake trimming.
+        """
+        field = self.solver.field
+        if self.last is not None:
+            mid, gdl = self.last.lattice.segments_for_static_particles(self.last.gamma)
+            keep = np.linalg.norm(gdl, axis=1) > 0.0
+            field.add(mid[keep], gdl[keep], np.full(int(keep.sum()), self.sigma_surface),
+                      static=True)
+        self.solver.step(dt, t)
+        field.clear_static()
+        if self.opt.max_length is not None and reference_N is not None \
+                and flight_dir_N is not None and field.n:
+            behind = (np.asarray(reference_N) - field.x) @ np.asarray(flight_dir_N)
+            far = np.nonzero(behind > self.opt.max_length)[0]
+            if far.size:
+                field.remove(far)
+        if self.last is not None:
+            self.nodes_prev, self.gamma_prev = self._pending

@@ -1,0 +1,198 @@
+"""Numba kernels of the Cartesian Taylor FMM for the Laplace potential of three charges.
+
+The three charges of a vortex particle are the components of its strength Gamma [m^3/s];
+``phi_c(x) = sum_j Gamma_jc / |x - y_j|`` and the velocity is ``u = curl(phi) / (4 pi)``.
+Multipoles ``M[cell, n, c]`` and locals ``L[cell, k, c]`` use the conventions and the tables
+of :mod:`vortexhub.core.vpm.fast._multiindex`. Rows of a table with a missing index point at
+slot ``nt`` of a scratch vector, which is kept at zero.
+"""
+
+import numpy as np
+from numba import njit, prange
+
+
+@njit(cache=True, inline="always")
+def _monomials(h0, h1, h2, mono, out):
+    out[0] = 1.0
+    for t in range(1, mono.shape[0]):
+        a = mono[t, 1]
+        h = h0 if a == 0 else (h1 if a == 1 else h2)
+        out[t] = out[mono[t, 0]] * h
+
+
+@njit(cache=True, inline="always")
+def _taylor(r0, r1, r2, rec, deg, out):
+    """Taylor coefficients a_m(R) = D^m(1/|R|)/m! for all |m| <= p into out[:nt]."""
+    rr = r0 * r0 + r1 * r1 + r2 * r2
+    inv_rr = 1.0 / rr
+    out[0] = np.sqrt(inv_rr)
+    for t in range(1, rec.shape[0]):
+        m = deg[t]
+        s1 = r0 * out[rec[t, 0]] + r1 * out[rec[t, 1]] + r2 * out[rec[t, 2]]
+        s2 = out[rec[t, 3]] + out[rec[t, 4]] + out[rec[t, 5]]
+        out[t] = (-(2.0 * m - 1.0) * s1 - (m - 1.0) * s2) * inv_rr / m
+
+
+@njit(cache=True, parallel=True, fastmath=True)
+def upward(x, gam, start, count, child0, nchild, center, leaves, mono, sh_i, sh_c, nt):
+    """P2M at the leaves (parallel), then M2M to the parents in reverse breadth-first order.
+
+    Returns the multipoles ``M`` (ncell, nt, 3).
+    """
+    nc = start.shape[0]
+    M = np.zeros((nc, nt, 3))
+    nl = leaves.shape[0]
+    nchunk = min(nl, 256)
+    for ch in prange(nchunk):
+        w = np.empty(nt + 1)
+        w[nt] = 0.0
+        for li in range(ch, nl, nchunk):
+            c = leaves[li]
+            for i in range(start[c], start[c] + count[c]):
+                _monomials(x[i, 0] - center[c, 0], x[i, 1] - center[c, 1],
+                           x[i, 2] - center[c, 2], mono, w)
+                g0 = gam[i, 0]
+                g1 = gam[i, 1]
+                g2 = gam[i, 2]
+                for t in range(nt):
+                    M[c, t, 0] += g0 * w[t]
+                    M[c, t, 1] += g1 * w[t]
+                    M[c, t, 2] += g2 * w[t]
+    _m2m_all(M, child0, nchild, center, mono, sh_i, sh_c, nt)
+    return M
+
+
+@njit(cache=True, fastmath=True)
+def _m2m_all(M, child0, nchild, center, mono, sh_i, sh_c, nt):
+    w = np.empty(nt + 1)
+    w[nt] = 0.0
+    for c in range(M.shape[0] - 1, -1, -1):  # children have larger indices than parents
+        for k in range(child0[c], child0[c] + nchild[c]):
+            _monomials(center[k, 0] - center[c, 0], center[k, 1] - center[c, 1],
+                       center[k, 2] - center[c, 2], mono, w)
+            for r in range(sh_i.shape[0]):
+                big = sh_i[r, 0]
+                f = sh_c[r] * w[sh_i[r, 2]]
+                sm = sh_i[r, 1]
+                M[c, big, 0] += f * M[k, sm, 0]
+                M[c, big, 1] += f * M[k, sm, 1]
+                M[c, big, 2] += f * M[k, sm, 2]
+
+
+@njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
+def m2l(tcenter, scenter, M, L, ptr, src, rec, deg, m2l_i, m2l_c, m2l_kptr, nt):
+    """L[a] += M2L(M[b]) for every target cell ``a`` and source ``b`` in src[ptr[a]:ptr[a+1]].
+
+    All sources of a target are handled together: their Taylor coefficients and multipoles
+    are laid out with the source as the fastest index, so that every table row is one
+    unit-stride (vectorised) operation over the sources.
+    """
+    na = ptr.shape[0] - 1
+    nmax = 1
+    for a in range(na):
+        nmax = max(nmax, ptr[a + 1] - ptr[a])
+    nchunk = min(na, 256)
+    for ch in prange(nchunk):
+        A = np.zeros((nt + 1, nmax))
+        Mb = np.zeros((nt, 3, nmax))
+        R = np.zeros((3, nmax))
+        inv = np.zeros(nmax)
+        acc = np.zeros((3, nmax))
+        for a in range(ch, na, nchunk):
+            q0 = ptr[a]
+            nb = ptr[a + 1] - q0
+            if nb == 0:
+                continue
+            for lane in range(nb):
+                b = src[q0 + lane]
+                for d in range(3):
+                    R[d, lane] = tcenter[a, d] - scenter[b, d]
+                for t in range(nt):
+                    Mb[t, 0, lane] = M[b, t, 0]
+                    Mb[t, 1, lane] = M[b, t, 1]
+                    Mb[t, 2, lane] = M[b, t, 2]
+            for lane in range(nb):
+                inv[lane] = 1.0 / (R[0, lane] ** 2 + R[1, lane] ** 2 + R[2, lane] ** 2)
+                A[0, lane] = np.sqrt(inv[lane])
+            for t in range(1, nt):
+                m = deg[t]
+                _taylor_row(A[t], A[rec[t, 0]], A[rec[t, 1]], A[rec[t, 2]], A[rec[t, 3]],
+                            A[rec[t, 4]], A[rec[t, 5]], R[0], R[1], R[2], inv,
+                            -(2.0 * m - 1.0) / m, -(m - 1.0) / m, nb)
+            for k in range(nt):
+                acc[:, :nb] = 0.0
+                for r in range(m2l_kptr[k], m2l_kptr[k + 1]):
+                    n = m2l_i[r, 1]
+                    _axpy3(acc[0], acc[1], acc[2], A[m2l_i[r, 2]], Mb[n, 0], Mb[n, 1], Mb[n, 2],
+                           m2l_c[r], nb)
+                s0 = 0.0
+                s1 = 0.0
+                s2 = 0.0
+                for lane in range(nb):
+                    s0 += acc[0, lane]
+                    s1 += acc[1, lane]
+                    s2 += acc[2, lane]
+                L[a, k, 0] += s0
+                L[a, k, 1] += s1
+                L[a, k, 2] += s2
+
+
+@njit(cache=True, inline="always", fastmath=True)
+def _taylor_row(out, a0, a1, a2, a3, a4, a5, r0, r1, r2, inv, c1, c2, nb):
+    for lane in range(nb):
+        out[lane] = (c1 * (r0[lane] * a0[lane] + r1[lane] * a1[lane] + r2[lane] * a2[lane])
+                     + c2 * (a3[lane] + a4[lane] + a5[lane])) * inv[lane]
+
+
+@njit(cache=True, inline="always", fastmath=True)
+def _axpy3(s0, s1, s2, a, m0, m1, m2, c, nb):
+    for lane in range(nb):
+        f = c * a[lane]
+        s0[lane] += f * m0[lane]
+        s1[lane] += f * m1[lane]
+        s2[lane] += f * m2[lane]
+
+
+@njit(cache=True, fastmath=True)
+def downward(L, parent, center, mono, sh_i, sh_c, nt):
+    """L2L from every parent to its children, in breadth-first order (parents first)."""
+    w = np.empty(nt + 1)
+    w[nt] = 0.0
+    for c in range(1, L.shape[0]):
+        pa = parent[c]
+        _monomials(center[c, 0] - center[pa, 0], center[c, 1] - center[pa, 1],
+                   center[c, 2] - center[pa, 2], mono, w)
+        for r in range(sh_i.shape[0]):
+            big = sh_i[r, 0]
+            sm = sh_i[r, 1]
+            f = sh_c[r] * w[sh_i[r, 2]]
+            L[c, sm, 0] += f * L[pa, big, 0]
+            L[c, sm, 1] += f * L[pa, big, 1]
+            L[c, sm, 2] += f * L[pa, big, 2]
+
+
+@njit(cache=True, inline="always")
+def l2p(L, c, h0, h1, h2, mono, gr_i, gr_c, he_i, he_c, w, grad, hess):
+    """Gradient grad[axis, comp] and Hessian hess[pair, comp] of the local expansion of cell c
+    at offset h from its centre (pairs: xx yy zz xy xz yz)."""
+    _monomials(h0, h1, h2, mono, w)
+    for a in range(3):
+        for q in range(3):
+            grad[a, q] = 0.0
+    for a in range(6):
+        for q in range(3):
+            hess[a, q] = 0.0
+    for r in range(gr_i.shape[0]):
+        k = gr_i[r, 0]
+        f = gr_c[r] * w[gr_i[r, 2]]
+        a = gr_i[r, 1]
+        grad[a, 0] += f * L[c, k, 0]
+        grad[a, 1] += f * L[c, k, 1]
+        grad[a, 2] += f * L[c, k, 2]
+    for r in range(he_i.shape[0]):
+        k = he_i[r, 0]
+        f = he_c[r] * w[he_i[r, 2]]
+        a = he_i[r, 1]
+        hess[a, 0] += f * L[c, k, 0]
+        hess[a, 1] += f * L[c, k, 1]
+        hess[a, 2] += f * L[c, k, 2]

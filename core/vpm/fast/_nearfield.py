@@ -1,0 +1,442 @@
+"""Near field (P2P): the exact regularised kernel between particles of neighbouring leaves.
+
+For a pair at distance r with pair core sigma and rho = r / sigma, the velocity and its gradient
+are written with two radial functions of rho^2,
+
+    u_a  += -1/(4 pi) f (d x Gamma)_a,
+    J_ab += -1/(4 pi) [h d_b (d x Gamma)_a + f eps_abc Gamma_c],
+    f = G3(rho) / sigma^3 = g(rho) / r^3,   h = (1/r) df/dr = H(rho) / sigma^5,
+
+with d = x - y. For the Gaussian-erf kernel (g = erf(rho/sqrt2) - sqrt(2/pi) rho exp(-rho^2/2))
+both are entire functions of rho^2: below rho = 1 they are summed from their Taylor series (no
+cancellation at small rho), above from erfc(x) = exp(-x^2) erfcx(x), with erfcx from a degree-12
+Chebyshev fit in t = 1/(1 + x/2) (relative error 1.6e-12 on rho in [1, 8]) and
+exp(-y) = (Taylor_7(y/512))^512 (relative error < 1e-11 for y <= 32). Beyond rho = 8 the
+exponential is set to zero (g = 1 to 1e-14). Everything is branch free, so the inner loop
+vectorises (AVX2). The pair core is sigma^2 = alpha sigma_i^2 + beta sigma_j^2.
+"""
+
+from math import erfc, exp, factorial, pi, sqrt
+
+import numpy as np
+from numba import njit, prange
+
+from vortexhub.core.vpm.kernels import GAUSSIAN_ERF, SINGULAR, pair_qh
+
+SQ2PI = sqrt(2.0 / pi)
+INV4PI = 1.0 / (4.0 * pi)
+# series of G3 = g / rho^3 and H = (sqrt(2/pi) rho^3 E - 3 g) / rho^5 in rho^2 (rho < 1)
+_G3S = np.array([SQ2PI * (-0.5) ** k / (factorial(k) * (2 * k + 3)) for k in range(12)])
+_HS = np.array([SQ2PI * (-0.5) ** k * 2 * k / (factorial(k) * (2 * k + 3)) for k in range(1, 13)])
+# erfcx(x) = sum_k _ERFCX[k] u^k, u = (t - _TM) * _ITH, t = 1 / (1 + x / 2), rho in [1, 8]:
+# a Chebyshev least-squares fit to math.erfc(x) exp(x^2), converted to the monomial basis in u.
+_T0 = 1.0 / (1.0 + 8.0 / sqrt(2.0) / 2.0)
+_T1 = 1.0 / (1.0 + 1.0 / sqrt(2.0) / 2.0)
+_TM = 0.5 * (_T0 + _T1)
+_ITH = 2.0 / (_T1 - _T0)
+
+
+def _fit_erfcx(deg=12, n=4000):
+    t = np.linspace(_T0, _T1, n)
+    x = 2.0 * (1.0 / t - 1.0)
+    f = np.array([erfc(v) * exp(v * v) for v in x])
+    u = (t - _TM) * _ITH
+    return np.polynomial.chebyshev.cheb2poly(np.polynomial.chebyshev.chebfit(u, f, deg))
+
+
+_ERFCX = _fit_erfcx()
+
+
+@njit(cache=True, inline="always", fastmath=True, error_model="numpy")
+def _erf_fh(rho2, is1, is2):
+    """(f, h) of the Gaussian-erf kernel at rho^2 for a pair with 1/sigma = is1, 1/sigma^2 = is2."""
+    rho = np.sqrt(rho2)
+    bq = 1.0 + rho * (0.5 / sqrt(2.0))
+    q = 1.0 / (rho * bq + 1e-30)
+    inv_rho = q * bq
+    t = q * rho
+    y = min(rho2, 64.0) * (0.5 / 512.0)
+    e = 1.0 - y * (1.0 - y * (1.0 / 2.0) * (1.0 - y * (1.0 / 3.0) * (1.0 - y * (1.0 / 4.0) * (
+        1.0 - y * (1.0 / 5.0) * (1.0 - y * (1.0 / 6.0) * (1.0 - y * (1.0 / 7.0)))))))
+    e = e * e
+    e = e * e
+    e = e * e
+    e = e * e
+    e = e * e
+    e = e * e
+    e = e * e
+    e = e * e
+    e = e * e
+    ee = e if rho2 < 64.0 else 0.0
+    uu = (t - _TM) * _ITH
+    pe = _ERFCX[12]
+    pe = pe * uu + _ERFCX[11]
+    pe = pe * uu + _ERFCX[10]
+    pe = pe * uu + _ERFCX[9]
+    pe = pe * uu + _ERFCX[8]
+    pe = pe * uu + _ERFCX[7]
+    pe = pe * uu + _ERFCX[6]
+    pe = pe * uu + _ERFCX[5]
+    pe = pe * uu + _ERFCX[4]
+    pe = pe * uu + _ERFCX[3]
+    pe = pe * uu + _ERFCX[2]
+    pe = pe * uu + _ERFCX[1]
+    pe = pe * uu + _ERFCX[0]
+    g = 1.0 - ee * (pe + SQ2PI * rho)
+    ir2 = inv_rho * inv_rho
+    ir3 = ir2 * inv_rho
+    g3l = g * ir3
+    hl = (SQ2PI * rho2 * rho * ee - 3.0 * g) * ir3 * ir2
+    g3s = _G3S[11]
+    g3s = g3s * rho2 + _G3S[10]
+    g3s = g3s * rho2 + _G3S[9]
+    g3s = g3s * rho2 + _G3S[8]
+    g3s = g3s * rho2 + _G3S[7]
+    g3s = g3s * rho2 + _G3S[6]
+    g3s = g3s * rho2 + _G3S[5]
+    g3s = g3s * rho2 + _G3S[4]
+    g3s = g3s * rho2 + _G3S[3]
+    g3s = g3s * rho2 + _G3S[2]
+    g3s = g3s * rho2 + _G3S[1]
+    g3s = g3s * rho2 + _G3S[0]
+    hs = _HS[11]
+    hs = hs * rho2 + _HS[10]
+    hs = hs * rho2 + _HS[9]
+    hs = hs * rho2 + _HS[8]
+    hs = hs * rho2 + _HS[7]
+    hs = hs * rho2 + _HS[6]
+    hs = hs * rho2 + _HS[5]
+    hs = hs * rho2 + _HS[4]
+    hs = hs * rho2 + _HS[3]
+    hs = hs * rho2 + _HS[2]
+    hs = hs * rho2 + _HS[1]
+    hs = hs * rho2 + _HS[0]
+    small = rho2 < 1.0
+    g3 = g3s if small else g3l
+    hh = hs if small else hl
+    is3 = is1 * is2
+    return g3 * is3, hh * is3 * is2
+
+
+@njit(cache=True, inline="always", fastmath=True, error_model="numpy")
+def _row_erf(xi, yi, zi, ai, sx, sy, sz, sgx, sgy, sgz, ss2, beta, j0, j1, skip, kid):
+    """Sums over sources j0..j1 of f (d x Gamma) and of the gradient terms."""
+    u0 = 0.0
+    u1 = 0.0
+    u2 = 0.0
+    j00 = 0.0
+    j01 = 0.0
+    j02 = 0.0
+    j10 = 0.0
+    j11 = 0.0
+    j12 = 0.0
+    j20 = 0.0
+    j21 = 0.0
+    j22 = 0.0
+    for j in range(j0, j1):
+        dx = xi - sx[j]
+        dy = yi - sy[j]
+        dz = zi - sz[j]
+        r2 = dx * dx + dy * dy + dz * dz
+        is2 = 1.0 / (ai + beta * ss2[j])
+        f, h = _erf_fh(r2 * is2, np.sqrt(is2), is2)
+        f = 0.0 if (skip and r2 == 0.0) else f
+        gx = sgx[j]
+        gy = sgy[j]
+        gz = sgz[j]
+        cx = dy * gz - dz * gy
+        cy = dz * gx - dx * gz
+        cz = dx * gy - dy * gx
+        u0 += f * cx
+        u1 += f * cy
+        u2 += f * cz
+        hx = h * cx
+        hy = h * cy
+        hz = h * cz
+        fx = f * gx
+        fy = f * gy
+        fz = f * gz
+        j00 += hx * dx
+        j01 += hx * dy + fz
+        j02 += hx * dz - fy
+        j10 += hy * dx - fz
+        j11 += hy * dy
+        j12 += hy * dz + fx
+        j20 += hz * dx + fy
+        j21 += hz * dy - fx
+        j22 += hz * dz
+    return u0, u1, u2, j00, j01, j02, j10, j11, j12, j20, j21, j22
+
+
+@njit(cache=True, inline="always", fastmath=True, error_model="numpy")
+def _row_erf_src(xi, yi, zi, sx, sy, sz, sgx, sgy, sgz, sis1, sis2, j0, j1, skip):
+    """As ``_row_erf`` with the source core (sigma_ij = sigma_j, 1/sigma precomputed)."""
+    u0 = 0.0
+    u1 = 0.0
+    u2 = 0.0
+    j00 = 0.0
+    j01 = 0.0
+    j02 = 0.0
+    j10 = 0.0
+    j11 = 0.0
+    j12 = 0.0
+    j20 = 0.0
+    j21 = 0.0
+    j22 = 0.0
+    for j in range(j0, j1):
+        dx = xi - sx[j]
+        dy = yi - sy[j]
+        dz = zi - sz[j]
+        r2 = dx * dx + dy * dy + dz * dz
+        is2 = sis2[j]
+        f, h = _erf_fh(r2 * is2, sis1[j], is2)
+        f = 0.0 if (skip and r2 == 0.0) else f
+        gx = sgx[j]
+        gy = sgy[j]
+        gz = sgz[j]
+        cx = dy * gz - dz * gy
+        cy = dz * gx - dx * gz
+        cz = dx * gy - dy * gx
+        u0 += f * cx
+        u1 += f * cy
+        u2 += f * cz
+        hx = h * cx
+        hy = h * cy
+        hz = h * cz
+        fx = f * gx
+        fy = f * gy
+        fz = f * gz
+        j00 += hx * dx
+        j01 += hx * dy + fz
+        j02 += hx * dz - fy
+        j10 += hy * dx - fz
+        j11 += hy * dy
+        j12 += hy * dz + fx
+        j20 += hz * dx + fy
+        j21 += hz * dy - fx
+        j22 += hz * dz
+    return u0, u1, u2, j00, j01, j02, j10, j11, j12, j20, j21, j22
+
+
+@njit(cache=True, inline="always", fastmath=True, error_model="numpy")
+def _row_singular(xi, yi, zi, ai, sx, sy, sz, sgx, sgy, sgz, ss2, beta, j0, j1, skip, kid):
+    """Sums over sources j0..j1 of f (d x Gamma) and of the gradient terms."""
+    u0 = 0.0
+    u1 = 0.0
+    u2 = 0.0
+    j00 = 0.0
+    j01 = 0.0
+    j02 = 0.0
+    j10 = 0.0
+    j11 = 0.0
+    j12 = 0.0
+    j20 = 0.0
+    j21 = 0.0
+    j22 = 0.0
+    for j in range(j0, j1):
+        dx = xi - sx[j]
+        dy = yi - sy[j]
+        dz = zi - sz[j]
+        r2 = dx * dx + dy * dy + dz * dz
+        ok = r2 > 0.0
+        ir2 = 1.0 / (r2 if ok else 1.0)
+        f = np.sqrt(ir2) * ir2 if ok else 0.0
+        h = -3.0 * f * ir2
+        f = 0.0 if (skip and r2 == 0.0) else f
+        gx = sgx[j]
+        gy = sgy[j]
+        gz = sgz[j]
+        cx = dy * gz - dz * gy
+        cy = dz * gx - dx * gz
+        cz = dx * gy - dy * gx
+        u0 += f * cx
+        u1 += f * cy
+        u2 += f * cz
+        hx = h * cx
+        hy = h * cy
+        hz = h * cz
+        fx = f * gx
+        fy = f * gy
+        fz = f * gz
+        j00 += hx * dx
+        j01 += hx * dy + fz
+        j02 += hx * dz - fy
+        j10 += hy * dx - fz
+        j11 += hy * dy
+        j12 += hy * dz + fx
+        j20 += hz * dx + fy
+        j21 += hz * dy - fx
+        j22 += hz * dz
+    return u0, u1, u2, j00, j01, j02, j10, j11, j12, j20, j21, j22
+
+
+@njit(cache=True, inline="always", fastmath=True, error_model="numpy")
+def _row_generic(xi, yi, zi, ai, sx, sy, sz, sgx, sgy, sgz, ss2, beta, j0, j1, skip, kid):
+    """Sums over sources j0..j1 of f (d x Gamma) and of the gradient terms."""
+    u0 = 0.0
+    u1 = 0.0
+    u2 = 0.0
+    j00 = 0.0
+    j01 = 0.0
+    j02 = 0.0
+    j10 = 0.0
+    j11 = 0.0
+    j12 = 0.0
+    j20 = 0.0
+    j21 = 0.0
+    j22 = 0.0
+    for j in range(j0, j1):
+        dx = xi - sx[j]
+        dy = yi - sy[j]
+        dz = zi - sz[j]
+        r2 = dx * dx + dy * dy + dz * dz
+        s2 = ai + beta * ss2[j]
+        f, h = pair_qh(kid, r2, s2, 1.0 / np.sqrt(s2))
+        f = 0.0 if (skip and r2 == 0.0) else f
+        gx = sgx[j]
+        gy = sgy[j]
+        gz = sgz[j]
+        cx = dy * gz - dz * gy
+        cy = dz * gx - dx * gz
+        cz = dx * gy - dy * gx
+        u0 += f * cx
+        u1 += f * cy
+        u2 += f * cz
+        hx = h * cx
+        hy = h * cy
+        hz = h * cz
+        fx = f * gx
+        fy = f * gy
+        fz = f * gz
+        j00 += hx * dx
+        j01 += hx * dy + fz
+        j02 += hx * dz - fy
+        j10 += hy * dx - fz
+        j11 += hy * dy
+        j12 += hy * dz + fx
+        j20 += hz * dx + fy
+        j21 += hz * dy - fx
+        j22 += hz * dz
+    return u0, u1, u2, j00, j01, j02, j10, j11, j12, j20, j21, j22
+
+
+@njit(cache=True, inline="always")
+def _block_beyond(xi, yi, zi, ai, beta, bc, bs2, kb, kk2):
+    d = np.sqrt((xi - bc[kb, 0]) ** 2 + (yi - bc[kb, 1]) ** 2 + (zi - bc[kb, 2]) ** 2) - bc[kb, 3]
+    return d > 0.0 and d * d >= kk2 * (ai + beta * bs2[kb])
+
+
+@njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
+def p2p(kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, alpha, beta,
+        tleaves, tstart, tcount, sstart, scount, ptr, src, skip_self, ksig, blocks, u, J):
+    """Add the near-field velocity ``u`` (M, 3) and gradient ``J`` (M, 9) at the sorted targets.
+
+    ``ptr``/``src`` list the source leaves of every target cell (CSR over the target cells);
+    a source ``-b - 1`` is a leaf beyond the regularisation distance (singular kernel).
+    Gaussian-erf and singular use the kernels of this module, the other kernels
+    ``vortexhub.core.vpm.kernels.pair_qh``. With ``skip_self`` pairs at zero distance contribute
+    nothing (the singular kernel always skips them), else their r -> 0 limit.
+
+    Within a near leaf the sources are taken in ``blocks`` (see :func:`source_blocks`); a block
+    entirely beyond ``ksig`` pair cores from the target uses the singular kernel.
+    """
+    bptr, bse, bc, bs2 = blocks
+    # sis1, sis2: 1/sigma_j and 1/sigma_j^2 of the sources (used when alpha == 0)
+    kk2 = ksig * ksig
+    nl = tleaves.shape[0]
+    nchunk = min(nl, 512)
+    for ch in prange(nchunk):
+        acc = np.empty(12)
+        for li in range(ch, nl, nchunk):
+            a = tleaves[li]
+            for i in range(tstart[a], tstart[a] + tcount[a]):
+                xi = tx[i, 0]
+                yi = tx[i, 1]
+                zi = tx[i, 2]
+                ai = alpha * ts2[i]
+                acc[:] = 0.0
+                for q in range(ptr[a], ptr[a + 1]):
+                    b = src[q]
+                    sing = b < 0 or kernel_id == SINGULAR
+                    b = -b - 1 if b < 0 else b
+                    j0 = sstart[b]
+                    j1 = j0 + scount[b]
+                    if sing:
+                        r = _row_singular(xi, yi, zi, ai, sx, sy, sz, sgx, sgy, sgz, ss2, beta,
+                                          j0, j1, True, kernel_id)
+                        for k in range(12):
+                            acc[k] += r[k]
+                        continue
+                    # runs of consecutive blocks of one kind (singular / regularised)
+                    kb = bptr[b]
+                    while kb < bptr[b + 1]:
+                        far_run = _block_beyond(xi, yi, zi, ai, beta, bc, bs2, kb, kk2)
+                        ke = kb + 1
+                        while ke < bptr[b + 1] and _block_beyond(xi, yi, zi, ai, beta, bc, bs2,
+                                                                 ke, kk2) == far_run:
+                            ke += 1
+                        j0 = bse[kb, 0]
+                        j1 = bse[ke - 1, 1]
+                        if far_run:
+                            r = _row_singular(xi, yi, zi, ai, sx, sy, sz, sgx, sgy, sgz, ss2,
+                                              beta, j0, j1, True, kernel_id)
+                        elif kernel_id == GAUSSIAN_ERF and alpha == 0.0:
+                            r = _row_erf_src(xi, yi, zi, sx, sy, sz, sgx, sgy, sgz, sis1, sis2,
+                                             j0, j1, skip_self)
+                        elif kernel_id == GAUSSIAN_ERF:
+                            r = _row_erf(xi, yi, zi, ai, sx, sy, sz, sgx, sgy, sgz, ss2, beta,
+                                         j0, j1, skip_self, kernel_id)
+                        else:
+                            r = _row_generic(xi, yi, zi, ai, sx, sy, sz, sgx, sgy, sgz, ss2,
+                                             beta, j0, j1, skip_self, kernel_id)
+                        for k in range(12):
+                            acc[k] += r[k]
+                        kb = ke
+                for k in range(3):
+                    u[i, k] -= INV4PI * acc[k]
+                for k in range(9):
+                    J[i, k] -= INV4PI * acc[3 + k]
+
+
+@njit(cache=True)
+def source_blocks(x, sigma, start, count, nchild, size):
+    """Split every leaf into blocks of ``size`` consecutive (Morton-sorted) sources.
+
+    Returns ``(bptr, bse, bc, bs2)``: blocks of cell c are bptr[c]..bptr[c + 1]; bse[k] the
+    source range, bc[k] = (centre, radius) [m] and bs2[k] the largest sigma^2 [m^2] of block k.
+    """
+    nc = start.shape[0]
+    bptr = np.zeros(nc + 1, np.int64)
+    for c in range(nc):
+        nb = (count[c] + size - 1) // size if nchild[c] == 0 else 0
+        bptr[c + 1] = bptr[c] + nb
+    nbt = bptr[nc]
+    bse = np.empty((nbt, 2), np.int64)
+    bc = np.empty((nbt, 4))
+    bs2 = np.empty(nbt)
+    for c in range(nc):
+        for k in range(bptr[c + 1] - bptr[c]):
+            kb = bptr[c] + k
+            j0 = start[c] + k * size
+            j1 = min(j0 + size, start[c] + count[c])
+            bse[kb, 0] = j0
+            bse[kb, 1] = j1
+            lo = np.full(3, np.inf)
+            hi = np.full(3, -np.inf)
+            s2 = 0.0
+            for j in range(j0, j1):
+                for a in range(3):
+                    lo[a] = min(lo[a], x[j, a])
+                    hi[a] = max(hi[a], x[j, a])
+                s2 = max(s2, sigma[j] * sigma[j])
+            r2 = 0.0
+            for a in range(3):
+                bc[kb, a] = 0.5 * (lo[a] + hi[a])
+            for j in range(j0, j1):
+                d2 = 0.0
+                for a in range(3):
+                    d2 += (x[j, a] - bc[kb, a]) ** 2
+                r2 = max(r2, d2)
+            bc[kb, 3] = np.sqrt(r2)
+            bs2[kb] = s2
+    return bptr, bse, bc, bs2

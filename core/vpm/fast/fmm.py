@@ -1,0 +1,257 @@
+"""Fast multipole evaluation of the velocity and velocity gradient of vortex particles.
+
+Algorithm (see docs/theory_fast.md):
+
+1. Octrees over the sources and the targets (Morton sort, adaptive, ``leaf_size`` points).
+2. Dual-tree traversal with two acceptance criteria (convergence ``theta`` and the
+   regularisation distance ``k_sigma * sigma_max``) -> far pairs (M2L) and near pairs (P2P).
+3. Far field: Cartesian Taylor FMM of order ``p`` of the three Laplace potentials
+   phi_c = sum Gamma_c / r (P2M, M2M upward; M2L per target cell; L2L downward; L2P).
+   u = curl(phi) / 4 pi, J = grad(u). Singular kernel, exact beyond k_sigma cores.
+4. Near field: the exact regularised kernel between the particles of neighbouring leaves.
+
+Every numba stage runs in parallel over cells (``prange``); no stage writes to a cell or a target
+owned by another iteration, so there are no races and the result is deterministic.
+"""
+
+import math
+import time
+
+import numpy as np
+
+from vortexhub.core.vpm import kernels
+from vortexhub.core.vpm.fast._expansion import downward, m2l, upward
+from vortexhub.core.vpm.fast._l2p import l2p_all
+from vortexhub.core.vpm.fast._multiindex import tables
+from vortexhub.core.vpm.fast._nearfield import p2p, source_blocks
+from vortexhub.core.vpm.fast._traverse import dual_traverse, to_csr
+from vortexhub.core.vpm.fast._tree import Octree
+
+# accuracy -> (expansion order p, opening criterion theta), calibrated on the hardest case met:
+# uniform random particles and strengths in a cube with small cores (sigma = 0.3 spacing, so
+# that most of the field is far field), N = 10k, leaf size 32: relative L2 error <= accuracy in
+# u and <= 5 accuracy in grad u with a margin of 2.5 (smaller N and leaves come out worse).
+# Wake-like clouds (sigma ~ spacing) come out 3-10x better.
+_SETTINGS = (
+    (1e-2, 4, 0.5),
+    (1e-3, 6, 0.5),
+    (1e-4, 7, 0.4),
+    (1e-5, 9, 0.4),
+    (1e-6, 11, 0.35),
+    (1e-7, 12, 0.3),
+)
+LEAF_SIZE = 64
+BLOCK_SIZE = 16
+KSIG_TOL = 1.0
+
+
+def fmm_settings(accuracy):
+    """Expansion order and opening criterion for a relative accuracy (first row >= it tighter)."""
+    acc = float(accuracy)
+    if not (acc > 0.0 and math.isfinite(acc)):
+        raise ValueError(f"accuracy must be a positive number, got {accuracy!r}")
+    for a, p, theta in _SETTINGS:
+        if acc >= a:
+            return p, theta
+    return _SETTINGS[-1][1], _SETTINGS[-1][2]
+
+
+def far_cutoff(kernel_id, tol):
+    """Distance k [core sizes] beyond which the kernel is singular to within ``tol``.
+
+    Smallest k on a 0.01 grid (up to 1000) with |1 - g(rho)| <= tol and rho |g'(rho)| / 3 <= tol
+    (the relative deviation of the velocity and of the gradient term) for all rho >= k.
+    """
+    if kernel_id == kernels.SINGULAR:
+        return 0.0
+    rho = np.arange(0.01, 1000.0, 0.01)
+    dev = np.empty_like(rho)
+    for i, r in enumerate(rho):
+        g, dg = kernels.g_dg(kernel_id, float(r))
+        dev[i] = max(abs(1.0 - g), r * abs(dg) / 3.0)
+    bad = np.nonzero(dev > tol)[0]
+    return float(rho[bad[-1] + 1]) if bad.size else 0.01
+
+
+_CUTOFF_CACHE = {}
+
+
+def _cutoff(kernel_id, tol):
+    key = (int(kernel_id), float(tol))
+    if key not in _CUTOFF_CACHE:
+        _CUTOFF_CACHE[key] = far_cutoff(*key)
+    return _CUTOFF_CACHE[key]
+
+
+def _as_points(a, name, n=None):
+    a = np.asarray(a, dtype=np.float64)
+    if a.ndim != 2 or a.shape[1] != 3 or (n is not None and a.shape[0] != n):
+        want = f"({n}, 3)" if n is not None else "(N, 3)"
+        raise ValueError(f"{name} must have shape {want}, got {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} must be finite")
+    return a
+
+
+class _Plan:
+    """Trees and interaction lists for one (targets, sources) configuration."""
+
+    def __init__(self, tx, sx, ssig, tsig, kernel_id, accuracy, leaf_size):
+        self.p, self.theta = fmm_settings(accuracy)
+        self.ksig = _cutoff(kernel_id, KSIG_TOL * accuracy)
+        self.stree = Octree(sx, ssig, leaf_size)
+        same_points = tx is sx or (tx.shape == sx.shape and np.array_equal(tx, sx))
+        if same_points and tsig is None:
+            self.ttree = self.stree.with_sigma(np.zeros(sx.shape[0]))
+        elif same_points:
+            self.ttree = self.stree.with_sigma(tsig)
+        else:
+            self.ttree = Octree(tx, np.zeros(tx.shape[0]) if tsig is None else tsig, leaf_size)
+        t, s = self.ttree, self.stree
+        far, near = dual_traverse(t.center, t.radius, t.smax, t.child0, t.nchild,
+                                  s.center, s.radius, s.smax, s.child0, s.nchild,
+                                  self.theta, self.ksig)
+        self.n_far = far.shape[0]
+        nb = np.where(near[:, 1] < 0, -near[:, 1] - 1, near[:, 1])
+        pairs = t.count[near[:, 0]] * s.count[nb]
+        self.n_near_pairs = int(np.sum(pairs))
+        self.n_near_singular = int(np.sum(pairs[near[:, 1] < 0]))
+        self.far_ptr, self.far_src = to_csr(far, t.n_cells)
+        self.near_ptr, self.near_src = to_csr(near, t.n_cells)
+
+
+def induced_velocity_gradient_fast(targets_x, src_x, src_gamma, src_sigma, kernel_id,
+                                   target_sigma=None, out_u=None, out_J=None, skip_self=True,
+                                   accumulate=False, accuracy=1e-4, leaf_size=LEAF_SIZE,
+                                   block_size=BLOCK_SIZE, stats=None):
+    """Velocity and velocity gradient induced by particles at targets (FMM, O(N + M)).
+
+    Same contract as ``vortexhub.core.vpm.direct.induced_velocity_gradient``; the result agrees
+    with the direct sum to about ``accuracy`` in relative L2 norm (u and J).
+
+    Parameters
+    ----------
+    targets_x : (M, 3) array [m]
+    src_x : (N, 3) array [m]
+    src_gamma : (N, 3) array
+        Vector strengths Γ [m^3/s].
+    src_sigma : (N,) array
+        Core sizes σ [m], > 0.
+    kernel_id : int
+        ``kernels.SINGULAR | GAUSSIAN | GAUSSIAN_ERF | WINCKELMANS``.
+    target_sigma : (M,) array or None
+        Pair core rule: None -> σ_ij = σ_j; given -> σ_ij = sqrt((σ_i² + σ_j²)/2) [m].
+    out_u, out_J : arrays or None
+        (M, 3) and (M, 3, 3) float64 outputs, overwritten (or added to if ``accumulate``).
+    skip_self : bool
+        Zero-distance pairs contribute nothing (True) or their regular r -> 0 limit (False).
+    accuracy : float
+        Target relative error [1]; sets the expansion order, the opening angle and the
+        near-field distance (pairs closer than the distance where the kernel differs from the
+        singular one by 0.1 accuracy are summed exactly).
+    leaf_size : int
+        Largest number of particles in a leaf [1].
+    block_size : int
+        Near-field sources are taken in blocks of this many; a block beyond the regularisation
+        distance of a target uses the (cheaper) singular kernel [1].
+    stats : dict or None
+        If given, filled with counts of the tree and of the interactions.
+
+    Returns
+    -------
+    u : (M, 3) array [m/s]
+    J : (M, 3, 3) array [1/s], J[i, a, b] = ∂u_a/∂x_b.
+    """
+    tx = _as_points(targets_x, "targets_x")
+    sx = _as_points(src_x, "src_x")
+    m, n = tx.shape[0], sx.shape[0]
+    gam = _as_points(src_gamma, "src_gamma", n)
+    ssig = np.asarray(src_sigma, dtype=np.float64).reshape(-1)
+    if ssig.shape[0] != n:
+        raise ValueError(f"src_sigma must have shape ({n},), got {np.shape(src_sigma)}")
+    if n and not np.all(ssig > 0.0):
+        raise ValueError("src_sigma must be > 0 everywhere")
+    tsig = None
+    if target_sigma is not None:
+        tsig = np.asarray(target_sigma, dtype=np.float64).reshape(-1)
+        if tsig.shape[0] != m:
+            raise ValueError(f"target_sigma must have shape ({m},), got {np.shape(target_sigma)}")
+    kid = int(kernel_id)
+    if kid not in kernels.KERNEL_IDS.values():
+        raise ValueError(f"kernel_id must be one of {sorted(kernels.KERNEL_IDS.values())}")
+    if out_u is None:
+        out_u = np.zeros((m, 3))
+    elif out_u.shape != (m, 3) or out_u.dtype != np.float64:
+        raise ValueError(f"out_u must be a float64 array of shape ({m}, 3)")
+    elif not accumulate:
+        out_u[...] = 0.0
+    if out_J is None:
+        out_J = np.zeros((m, 3, 3))
+    elif out_J.shape != (m, 3, 3) or out_J.dtype != np.float64:
+        raise ValueError(f"out_J must be a float64 array of shape ({m}, 3, 3)")
+    elif not accumulate:
+        out_J[...] = 0.0
+    if m == 0 or n == 0:
+        return out_u, out_J
+    if not int(leaf_size) >= 1:
+        raise ValueError(f"leaf_size must be >= 1, got {leaf_size!r}")
+
+    clock = [time.perf_counter()]
+
+    def lap(name):
+        clock.append(time.perf_counter())
+        if stats is not None:
+            stats["t_" + name] = clock[-1] - clock[-2]
+
+    plan = _Plan(tx, sx, ssig, tsig, kid, accuracy, int(leaf_size))
+    lap("plan")
+    s, t = plan.stree, plan.ttree
+    tab = tables(plan.p)
+    nt = tab["nt"]
+    gs = np.ascontiguousarray(gam[s.order])
+    mpole = upward(s.x, gs, s.start, s.count, s.child0, s.nchild, s.center, s.leaves,
+                   tab["mono"], tab["sh_i"], tab["sh_c"], nt)
+    lap("upward")
+    local = np.zeros((t.n_cells, nt, 3))
+    m2l(t.center, s.center, mpole, local, plan.far_ptr, plan.far_src, tab["rec"], tab["deg"],
+        tab["m2l_i"], tab["m2l_c"], tab["m2l_kptr"], nt)
+    lap("m2l")
+    del mpole
+    downward(local, t.parent, t.center, tab["mono"], tab["sh_i"], tab["sh_c"], nt)
+    u_s = np.zeros((m, 3))
+    j_s = np.zeros((m, 9))
+    l2p_all(local, t.x, t.leaves, t.start, t.count, t.center, tab["mono"], tab["gr_i"],
+            tab["gr_c"], tab["he_i"], tab["he_c"], nt, u_s, j_s)
+    lap("down_l2p")
+    del local
+    if tsig is None:
+        ts2 = np.zeros(m)
+        alpha, beta = 0.0, 1.0
+    else:
+        ts2 = t.sigma * t.sigma
+        alpha, beta = 0.5, 0.5
+    blocks = source_blocks(s.x, s.sigma, s.start, s.count, s.nchild, block_size)
+    p2p(kid, t.x, ts2, np.ascontiguousarray(s.x[:, 0]), np.ascontiguousarray(s.x[:, 1]),
+        np.ascontiguousarray(s.x[:, 2]), np.ascontiguousarray(gs[:, 0]),
+        np.ascontiguousarray(gs[:, 1]), np.ascontiguousarray(gs[:, 2]), s.sigma * s.sigma,
+        1.0 / s.sigma, 1.0 / (s.sigma * s.sigma), alpha, beta, t.leaves, t.start, t.count,
+        s.start, s.count, plan.near_ptr, plan.near_src, bool(skip_self), plan.ksig, blocks,
+        u_s, j_s)
+    lap("p2p")
+    out_u[t.order] += u_s
+    out_J[t.order] += j_s.reshape(m, 3, 3)
+    if stats is not None:
+        stats.update(p=plan.p, theta=plan.theta, k_sigma=plan.ksig, n_src_cells=s.n_cells,
+                     n_tgt_cells=t.n_cells, n_far=plan.n_far, n_near_pairs=plan.n_near_pairs,
+                     n_near_singular=plan.n_near_singular)
+    return out_u, out_J
+
+
+def induced_velocity_fast(targets_x, src_x, src_gamma, src_sigma, kernel_id, target_sigma=None,
+                          out_u=None, skip_self=True, accumulate=False, accuracy=1e-4):
+    """Velocity u (M, 3) [m/s] only; see ``induced_velocity_gradient_fast`` (same rules)."""
+    u, _ = induced_velocity_gradient_fast(targets_x, src_x, src_gamma, src_sigma, kernel_id,
+                                          target_sigma=target_sigma, out_u=out_u,
+                                          skip_self=skip_self, accumulate=accumulate,
+                                          accuracy=accuracy)
+    return u
