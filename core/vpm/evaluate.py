@@ -6,9 +6,8 @@ the choice between the O(N²) direct sum (``vortexhub.core.vpm.direct``) and the
 
 - ``mode="direct"``: always the direct sum.
 - ``mode="fast"``: always the fast evaluator, at relative accuracy ``accuracy``.
-- ``mode="auto"``: fast when the number of sources exceeds the crossover (``crossover_n``, or
-  ``vortexhub.core.vpm.fast.CROSSOVER_N`` when that package measures and states one), else
-  direct. Without a stated crossover ``auto`` stays direct.
+- ``mode="auto"``: fast when targets x sources exceed the square of the crossover
+  (``crossover_n``, or the measured ``vortexhub.core.vpm.fast.CROSSOVER_N``), else direct.
 """
 
 from __future__ import annotations
@@ -39,14 +38,22 @@ def crossover_n(settings: EvaluatorSettings) -> int | None:
     return getattr(fast, "CROSSOVER_N", None)
 
 
-def choose(n_sources: int, settings: EvaluatorSettings) -> str:
-    """``"direct"`` or ``"fast"`` for a field of ``n_sources`` particles."""
+def choose(n_sources: int, settings: EvaluatorSettings, n_targets: int | None = None) -> str:
+    """``"direct"`` or ``"fast"`` for ``n_targets`` points (default: the sources themselves).
+
+    In ``auto`` mode the direct cost grows as M N and the fast one as M + N; the crossover
+    N_c was measured with M = N, so the fast evaluator is used when M N >= N_c² and both M and
+    N are at least 64 (a few control points in a large field stay direct).
+    """
     if settings.mode == "direct":
         return "direct"
     if settings.mode == "fast":
         return "fast"
     nc = crossover_n(settings)
-    return "fast" if nc is not None and n_sources > nc else "direct"
+    if nc is None:
+        return "direct"
+    m = n_sources if n_targets is None else n_targets
+    return "fast" if m * n_sources >= nc * nc and min(m, n_sources) >= 64 else "direct"
 
 
 def evaluate(source, kernel_id: int, settings: EvaluatorSettings | None = None,
@@ -95,7 +102,7 @@ def evaluate(source, kernel_id: int, settings: EvaluatorSettings | None = None,
         J = np.zeros((m, 3, 3)) if out_J is None else out_J
         J[...] = 0.0
         return u, J
-    if choose(len(sx), settings) == "fast":
+    if choose(len(sx), settings, len(tx)) == "fast":
         fast = _fast_module()
         if fast is None:
             raise RuntimeError("evaluator mode 'fast' asked for, but vortexhub.core.vpm.fast "
