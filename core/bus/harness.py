@@ -77,7 +77,8 @@ class HarnessResult:
     Attributes
     ----------
     outputs : dict
-        Output name -> array over ticks (first axis = tick 0 .. steps).
+        Output name -> array over ticks (first axis = tick 0 .. steps); a list of arrays for
+        outputs whose shape changes from tick to tick (variable-length signals).
     trace : list
         (plugin, method, tick) of every call, in order.
     report : RunReport
@@ -105,6 +106,13 @@ def drive(plugin: Plugin, inputs: InputSource | None = None, steps: int = 10,
     bus = Bus(others + [plugin, recorder], to_ns(dt), steps, run_dir=run_dir,
               record_trace=True)
     report = bus.run(shared=shared)
-    outputs = {k: np.array(v) for k, v in recorder.records.items()}
+    outputs = {k: _stack(v) for k, v in recorder.records.items()}
     trace = [t for t in report.trace if not t[0].startswith("harness_")]
     return HarnessResult(outputs, trace, report, np.array(recorder.ticks) * dt)
+
+
+def _stack(values: list[np.ndarray]) -> np.ndarray | list[np.ndarray]:
+    """Stack per-tick values into one array, or keep the list when their shapes differ."""
+    if len({np.shape(v) for v in values}) <= 1:
+        return np.array(values)
+    return list(values)

@@ -214,3 +214,25 @@ def test_harness_records_outputs_and_the_execution_graph():
         ("g", "set_inputs", 1), ("g", "get_outputs", 1), ("g", "do_step", 1),
         ("g", "set_inputs", 2), ("g", "get_outputs", 2), ("g", "finalize", 3),
     ]
+
+
+class Grower(Plugin):
+    """A variable-length output whose length is the tick number."""
+
+    def spec(self):
+        return PluginSpec(outputs=[Signal("cloud/x", "m", (-1, 3), start=None)],
+                          feedthrough=False)
+
+    def initialize(self, t_ns):
+        self.n = 0
+
+    def get_outputs(self):
+        return {"cloud/x": np.zeros((self.n, 3))}
+
+    def do_step(self, t_ns, dt_ns):
+        self.n += 1
+
+
+def test_harness_keeps_variable_length_outputs_per_tick():
+    res = drive(Grower("g"), steps=2)
+    assert [a.shape for a in res.outputs["cloud/x"]] == [(0, 3), (1, 3), (2, 3)]
