@@ -5,13 +5,16 @@ Cases
 - ``default``: ``configs/swept_wing.yaml`` as shipped (``vortexhub run swept_wing``).
 - ``matched``: the case used to compare unsteady solvers: 40 spanwise elements, 150 steps of
   one chordwise-panel length each (a quarter chord, dt = 2.5 ms at 49.7 m/s), impulsive
-  start, the whole wake kept (7.5 m, 3 spans). A free-wake unsteady vortex-lattice code in
-  Python (O(N²) free wake on one thread) needs about 160 s on this machine for it.
+  start, the whole wake kept (7.5 m, 3 spans), with the scenario's numerics (RK3, FMM 1e-4,
+  relaxation every step). A free-wake unsteady vortex-lattice code in Python (O(N²) free wake
+  on one thread) needs about 160 s on this machine for it.
+- ``matched_fast``: the same with the numerics chosen for speed at the same lift (see
+  ``CASES``).
 
 Both run through the bus (``vortexhub.runner``) without the logger, so the figures include
 everything a user pays for except writing the MCAP file. Run::
 
-    /work/venv/bin/python benchmarks/swept_wing.py [default|matched|all] [--set KEY=VALUE ...]
+    python benchmarks/swept_wing.py [default|matched|matched_fast|all] [KEY=VALUE ...]
 
 The first run compiles the numba kernels (cached afterwards); the script runs a 3-step warm-up
 first so that compilation is not counted. Figures measured on a shared 2-core machine vary
@@ -32,6 +35,13 @@ CASES = {
     "matched": ["engine.vehicle.surfaces.wing.n_span=40", "run.dt=0.0025", "run.steps=150",
                 "engine.wake.shed_starting=true"],
 }
+# the matched case with numerics chosen for speed at unchanged lift: forward Euler, FMM at
+# relative accuracy 1e-2 (order 3), relaxation every second step. Measured on the shared
+# machine: CL 0.2383 against 0.2383 with the scenario's RK3 / 1e-4 / every step (and 0.2357
+# without relaxation, which is therefore kept).
+CASES["matched_fast"] = CASES["matched"] + ["engine.vpm.integrator=euler",
+                                            "engine.vpm.evaluator.accuracy=1e-2",
+                                            "engine.vpm.relax_every=2"]
 COMMON = ["plugins.log.enabled=false"]
 
 
@@ -54,8 +64,7 @@ def run_case(name: str, extra: list[str]) -> dict:
 
 def main(argv: list[str]) -> None:
     which = argv[0] if argv and not argv[0].startswith("--") else "all"
-    extra = [a.split("=", 1)[1] if a.startswith("--set=") else a
-             for a in argv[1:] if a != "--set"] if len(argv) > 1 else []
+    extra = [a.removeprefix("--set=") for a in argv[1:] if a != "--set"]
     names = list(CASES) if which == "all" else [which]
     print(f"{'case':<8} {'status':<7} {'wall [s]':>9} {'cpu [s]':>8} {'steps':>6} "
           f"{'s/step':>8} {'particles':>10} {'CL':>8} {'CD':>8}")

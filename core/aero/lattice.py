@@ -28,7 +28,8 @@ import numpy as np
 
 from vortexhub.core.aero.biot_savart import segments_normalwash_matrix, segments_velocity
 
-__all__ = ["Lattice", "SurfaceSlice", "build_lattice"]
+__all__ = ["Lattice", "SurfaceSlice", "build_lattice", "te_closure_segments", "with_segments",
+           "with_straight_wake"]
 
 
 @dataclass(frozen=True)
@@ -318,4 +319,42 @@ def with_straight_wake(lat: Lattice, direction: np.ndarray, length: float) -> La
     out.seg_p2 = np.ascontiguousarray(np.concatenate(p2))
     out.seg_owner = np.concatenate(owner).astype(np.int64)
     out.seg_coef = np.concatenate(coef)
+    return out
+
+
+def te_closure_segments(lat: Lattice):
+    """Spanwise segments along the shedding trailing edges, one per strip.
+
+    Segment i runs from ``te[i+1]`` to ``te[i]`` and belongs to the strip's last ring: with
+    circulation ``Γ_i - Γ_i^prev`` it is the vortex shed at the trailing edge in the current step
+    (the rear segment of Katz & Plotkin's last surface ring net of the first wake ring, §13.11),
+    which makes the unsteady shedding implicit in the solve.
+
+    Returns
+    -------
+    p1, p2 : numpy.ndarray, shape (k, 3)
+    owner : numpy.ndarray of int64, shape (k,)
+    """
+    p1, p2, owner = [], [], []
+    for s in lat.surfaces:
+        if not lat.te_shed[s.te0]:
+            continue
+        te = lat.te[s.te_nodes]
+        p1.append(te[1:])
+        p2.append(te[:-1])
+        owner.append(lat.strip_last_ring[s.strips])
+    if not p1:
+        z = np.zeros((0, 3))
+        return z, z.copy(), np.zeros(0, dtype=np.int64)
+    return (np.ascontiguousarray(np.concatenate(p1)), np.ascontiguousarray(np.concatenate(p2)),
+            np.concatenate(owner).astype(np.int64))
+
+
+def with_segments(lat: Lattice, p1: np.ndarray, p2: np.ndarray, owner: np.ndarray) -> Lattice:
+    """Copy of ``lat`` with extra segments (coefficient +1 on their owners' circulation)."""
+    out = Lattice(**{**lat.__dict__})
+    out.seg_p1 = np.ascontiguousarray(np.concatenate([lat.seg_p1, p1]))
+    out.seg_p2 = np.ascontiguousarray(np.concatenate([lat.seg_p2, p2]))
+    out.seg_owner = np.concatenate([lat.seg_owner, owner]).astype(np.int64)
+    out.seg_coef = np.concatenate([lat.seg_coef, np.ones(len(owner))])
     return out

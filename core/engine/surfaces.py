@@ -11,8 +11,12 @@ One call of :meth:`SurfaceCoupling.solve` at t_k (DESIGN.md §5):
 4. solve the lattice for no flow through, (u_lattice + u_inf + u_VPM + u_kin)·n = 0, with the
    velocity of the free particles at the control points (``VPMSolver.induced_velocity``); the
    lattice's own vorticity (bound vortices and trailing legs of every surface, canard on wing
-   included) enters through the influence matrix, so it is not also taken from particles;
-5. shed the unsteady circulation Γ_k - Γ_(k-1) (the starting vortex on the first step);
+   included) enters through the influence matrix, so it is not also taken from particles.
+   The vortex shed at the trailing edge in this step, Γ_k - Γ_(k-1) along each strip's
+   trailing edge, is part of the solve (implicit, as the rear segment of Katz & Plotkin's last
+   ring net of the first wake ring): shedding it explicitly one step late makes the coupling
+   unstable once the step is short against the chord (V dt < c/4 in 2-D);
+5. shed that unsteady circulation as particles (the starting vortex on the first step);
 6. loads (:mod:`vortexhub.core.aero.forces`) with the local effective velocity at the bound
    segments.
 
@@ -27,13 +31,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from vortexhub.core.aero.biot_savart import segments_velocity
 from vortexhub.core.aero.forces import StripLoads, lattice_loads
-from vortexhub.core.aero.lattice import Lattice, build_lattice
+from vortexhub.core.aero.lattice import Lattice, build_lattice, te_closure_segments, with_segments
 from vortexhub.core.aero.shedding import trailing_particles, unsteady_particles, wake_gap
+from vortexhub.core.config.vpm import EvaluatorSettings
 from vortexhub.core.kinematics.systems import kinematic_velocity
 from vortexhub.core.kinematics.vehicle import Vehicle, VehicleState
+from vortexhub.core.vpm.evaluate import evaluate
 
-__all__ = ["CouplingOptions", "SurfaceCoupling", "SurfaceStep"]
+__all__ = ["DIRECT_PAIRS", "CouplingOptions", "SurfaceCoupling", "SurfaceStep"]
+
+DIRECT_PAIRS = 50_000_000  # target-source pairs up to which the direct sum is used
+_DIRECT = EvaluatorSettings(mode="direct")
 
 
 @dataclass(frozen=True)
@@ -109,6 +119,22 @@ class SurfaceCoupling:
         return build_lattice(nodes, self._names, self._eta, self._chords, self._shed,
                              eps=self.opt.core)
 
+    def _field_velocity(self, targets: np.ndarray) -> np.ndarray:
+        """Velocity of the particle field at the lattice's points [m/s].
+
+        A few hundred targets against N particles: the direct sum (M N pairs) is cheaper than
+        building the fast evaluator's trees over the whole field, so it is used up to
+        ``DIRECT_PAIRS`` pairs; above that the solver's own evaluator settings apply.
+        """
+        field = self.solver.field
+        if field.n == 0:
+            return np.zeros_like(targets)
+        if targets.shape[0] * field.n <= DIRECT_PAIRS:
+            u, _ = evaluate(field, self.solver.kernel_id, _DIRECT, targets_x=targets,
+                            gradient=False)
+            return u
+        return self.solver.induced_velocity(targets)
+
     def _add(self, x, gamma, length) -> int:
         if x.shape[0] == 0:
             return 0
@@ -139,23 +165,31 @@ class SurfaceCoupling:
             n_shed += self._add(x, g, ln)
         n = lat.n_elem
         targets = np.concatenate([lat.cp, lat.bound_mid])
-        if self.solver.field.n > 0:
-            u_vpm = self.solver.induced_velocity(targets)
-        else:
-            u_vpm = np.zeros_like(targets)
+        u_vpm = self._field_velocity(targets)
         u_cp = self.u_inf + u_vpm[:n] + u_kin_cp
-        A = lat.normalwash_matrix()
+        closing = not first or self.opt.shed_starting
+        lat_solve = lat
+        if closing:
+            c1, c2, c_owner = te_closure_segments(lat)
+            lat_solve = with_segments(lat, c1, c2, c_owner)
+            # the known part, -Γ_(k-1), of the vortex shed in this step
+            g_old = -g_prev[c_owner]
+            u_cp = u_cp + segments_velocity(lat.cp, c1, c2, g_old, lat.eps)
+            u_old_bm = segments_velocity(lat.bound_mid, c1, c2, g_old, lat.eps)
+        A = lat_solve.normalwash_matrix()
         gamma = np.linalg.solve(A, -np.sum(u_cp * lat.normal, axis=1))
         if self.opt.relaxation < 1.0 and not first:
             r = self.opt.relaxation
             gamma = r * gamma + (1.0 - r) * g_prev
-        if not first or self.opt.shed_starting:
+        if closing:
             # the unsteady particles start at the trailing edge; step 7 carries them off
             x, g, ln = unsteady_particles(lat, gamma, g_prev, min_dgamma=self.opt.min_gamma)
             ln = np.full(x.shape[0], np.median(np.linalg.norm(gap[lat.te_shed], axis=1))
                          if lat.te_shed.any() else 0.0)
             n_shed += self._add(x, g, ln)
-        v_loc = self.u_inf + u_vpm[n:] + u_kin_bm + lat.velocity(lat.bound_mid, gamma)
+        v_loc = self.u_inf + u_vpm[n:] + u_kin_bm + lat_solve.velocity(lat.bound_mid, gamma)
+        if closing:
+            v_loc = v_loc + u_old_bm
         loads = lattice_loads(lat, gamma, None if first else g_prev, dt, v_loc, self.opt.rho,
                               self._polars)
         self.last = SurfaceStep(lat, gamma, loads, n_shed)
