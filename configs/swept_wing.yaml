@@ -18,4 +18,11 @@ engine:
   wake: {p_per_step: 1, overlap: 2.0, shed_starting: false}
   vpm: {integrator: rk3, relaxation: pedrizzetti, evaluator: {mode: auto, accuracy: 1.0e-4}}
 plugins:
-  monitor: {use: monitors}
+  monitor:
+    use: monitors
+    config:
+      reference:                     # Weber & Brebner Table 3 -> figure wing/cl_span_rms
+        - {surface: wing, quantity: cl_span, file: data/weber_table3_sectional_cl.csv,
+           x_column: y_over_semispan_2y_b, y_column: cl, where: {alpha_deg: 4.2},
+           label: "Weber & Brebner (1958), Table 3"}
+  vtk: {use: vtk, config: {every: 10}}   # particles and lifting lines for ParaView

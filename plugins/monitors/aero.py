@@ -28,7 +28,7 @@ from collections import deque
 from pathlib import Path
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator
 
 from vortexhub.core.bus import Observer, PluginSpec, Role, SetupContext, Signal, Snapshot
 from vortexhub.core.bus.time import to_s
@@ -36,6 +36,60 @@ from vortexhub.core.bus.time import to_s
 SPAN_COORDINATES = ("eta_span", "y_span", "span_y", "eta", "y", "s_span", "r_span")
 _VECTORS = ("aero/force_B", "aero/moment_B")
 _SURFACE_ARRAY = re.compile(r"^aero/([^/]+)/([^/]+)$")
+
+
+class SpanwiseReference(BaseModel):
+    """Measured sectional data to compare a surface's spanwise distribution with.
+
+    Parameters
+    ----------
+    surface : str
+        Surface name (``aero/<surface>/...``).
+    quantity : str
+        Sectional array compared (``cl_span``).
+    file : str
+        CSV file with a header row; relative to the scenario, the working directory or the
+        packaged configs.
+    x_column, y_column : str
+        Columns of the spanwise coordinate (same meaning as the monitor's span coordinate,
+        e.g. 2y/b) and of the measured quantity.
+    where : dict
+        Rows kept: column -> value (e.g. ``{alpha_deg: 4.2}``).
+    label : str
+        Legend label of the measured points.
+    """
+
+    model_config = ConfigDict(extra="forbid")
+    surface: str
+    quantity: str = "cl_span"
+    file: str
+    x_column: str
+    y_column: str
+    where: dict[str, float] = Field(default_factory=dict)
+    label: str = "experiment"
+
+    @field_validator("file")
+    @classmethod
+    def _resolve(cls, v: str, info: ValidationInfo) -> str:
+        from vortexhub.core.config.vehicle import resolve_data_path
+
+        base = (info.context or {}).get("base_dir") if info.context else None
+        return str(resolve_data_path(v, base))
+
+    def points(self) -> tuple[np.ndarray, np.ndarray]:
+        """The measured (x, y) rows selected by ``where`` (blank cells dropped)."""
+        tab = np.genfromtxt(self.file, delimiter=",", names=True)
+        names = tab.dtype.names or ()
+        missing = [c for c in (self.x_column, self.y_column, *self.where) if c not in names]
+        if missing:
+            raise ValueError(f"{self.file}: no column {', '.join(missing)} "
+                             f"(columns: {', '.join(names)})")
+        keep = np.isfinite(tab[self.x_column]) & np.isfinite(tab[self.y_column])
+        for col, val in self.where.items():
+            keep &= np.abs(tab[col] - val) < 1e-9 * max(1.0, abs(val))
+        if not keep.any():
+            raise ValueError(f"{self.file}: no rows with {self.where}")
+        return tab[self.x_column][keep], tab[self.y_column][keep]
 
 
 class AeroMonitorConfig(BaseModel):
@@ -53,6 +107,11 @@ class AeroMonitorConfig(BaseModel):
         Name (last path part) of the spanwise coordinate array; None picks the first of
         ``SPAN_COORDINATES`` (``eta_span`` = 2y/b first, then ``y_span`` [m] ...) that a
         surface publishes.
+    reference : list of SpanwiseReference
+        Measured sectional data: the RMS difference of the last step's distribution at the
+        measured stations becomes the figure ``<surface>/<quantity>_rms`` (the computed values
+        are interpolated on the positive-coordinate half), and the points are drawn on the
+        spanwise plot.
     """
 
     model_config = ConfigDict(extra="forbid")
@@ -60,6 +119,7 @@ class AeroMonitorConfig(BaseModel):
     plots: bool = True
     csv: bool = True
     span_coordinate: str | None = None
+    reference: list[SpanwiseReference] = Field(default_factory=list)
 
 
 class AeroMonitor(Observer):
@@ -164,7 +224,25 @@ class AeroMonitor(Observer):
             for c in ("CL", "CD"):
                 if f"aero/{surf}/{c}" in self.columns:
                     out[f"{surf}/{c}"] = self._window_stats(f"aero/{surf}/{c}")[0]
+        for ref in self.config.reference:
+            rms = self.reference_rms(ref)
+            if rms is not None:
+                out[f"{ref.surface}/{ref.quantity}_rms"] = rms
         return out
+
+    def reference_rms(self, ref: SpanwiseReference) -> float | None:
+        """RMS of (computed - measured) at the measured stations, last step; None if the
+        surface or its span coordinate is not on the bus."""
+        last = self.spanwise(ref.surface)["last"]
+        coord = self.span_coord.get(ref.surface)
+        if coord is None or coord not in last or ref.quantity not in last:
+            return None
+        x, y = last[coord], last[ref.quantity]
+        half = x > 0
+        order = np.argsort(x[half])
+        x_ref, y_ref = ref.points()
+        calc = np.interp(x_ref, x[half][order], y[half][order])
+        return float(np.sqrt(np.mean((calc - y_ref) ** 2)))
 
     def spanwise(self, surface: str) -> dict[str, dict[str, np.ndarray]]:
         """Sectional arrays of ``surface``: ``{"last": {...}, "mean": {...}}`` by quantity
@@ -240,6 +318,9 @@ class AeroMonitor(Observer):
             if q in data["mean"] and coord in data["mean"]:
                 ax.plot(data["mean"][coord], data["mean"][q], "--",
                         label=f"mean, last {100 * self.config.last_fraction:g} %")
+            for ref in self.config.reference:
+                if ref.surface == surface and ref.quantity == q:
+                    ax.plot(*ref.points(), "ko", ms=4, label=ref.label)
             ax.set_ylabel(q)
             ax.grid(True, alpha=0.3)
             ax.legend(fontsize=8)

@@ -154,3 +154,31 @@ def test_with_the_bus_harness():
     assert fig["CL"] == pytest.approx(0.2185, abs=1e-14)
     assert fig["CL_std_last_10pct"] == pytest.approx(0.0005, abs=1e-14)
     assert fig["CD"] == pytest.approx(0.01, abs=1e-15)
+
+
+def test_spanwise_reference_rms_and_overlay(tmp_path):
+    # reference: points placed exactly on the last step's distribution plus a known offset, so
+    # the RMS must equal the offset (linear interpolation is exact at the computed stations).
+    t_end = 99 * 0.002
+    shape = np.sqrt(1 - (0.99 * Y) ** 2)
+    cl_last = cl_history(t_end) * shape * (1 + t_end)
+    right = Y > 0
+    rows = ["alpha,y,cl"] + [f"4.2,{float(y)!r},{float(c) + 0.01!r}"
+                             for y, c in zip(Y[right], cl_last[right], strict=True)]
+    rows += ["2.1,0.5,9.0"]  # another alpha: filtered out
+    ref = tmp_path / "ref.csv"
+    ref.write_text("\n".join(rows) + "\n")
+    config = {"reference": [{"surface": "wing", "file": str(ref), "x_column": "y",
+                             "y_column": "cl", "where": {"alpha": 4.2}}]}
+    mon = _run(tmp_path, config=AeroMonitor.Config.model_validate(config))
+    assert mon.summary()["wing/cl_span_rms"] == pytest.approx(0.01, rel=1e-9)
+    assert (tmp_path / "plots" / "spanwise_wing.png").is_file()
+
+
+def test_spanwise_reference_with_a_wrong_column_is_refused(tmp_path):
+    ref = tmp_path / "ref.csv"
+    ref.write_text("a,b\n1,2\n")
+    config = AeroMonitor.Config.model_validate(
+        {"reference": [{"surface": "wing", "file": str(ref), "x_column": "y", "y_column": "b"}]})
+    with pytest.raises(ValueError, match="no column y"):
+        config.reference[0].points()
