@@ -320,84 +320,6 @@ def _row_generic(xi, yi, zi, ai, sx, sy, sz, sgx, sgy, sgz, ss2, beta, j0, j1, s
     return u0, u1, u2, j00, j01, j02, j10, j11, j12, j20, j21, j22
 
 
-@njit(cache=True, inline="always")
-def _block_beyond(xi, yi, zi, ai, beta, bc, bs2, kb, kk2):
-    d = np.sqrt((xi - bc[kb, 0]) ** 2 + (yi - bc[kb, 1]) ** 2 + (zi - bc[kb, 2]) ** 2) - bc[kb, 3]
-    return d > 0.0 and d * d >= kk2 * (ai + beta * bs2[kb])
-
-
-@njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
-def p2p(kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, alpha, beta,
-        tleaves, tstart, tcount, sstart, scount, ptr, src, skip_self, ksig, blocks, u, J):
-    """Add the near-field velocity ``u`` (M, 3) and gradient ``J`` (M, 9) at the sorted targets.
-
-    ``ptr``/``src`` list the source leaves of every target cell (CSR over the target cells);
-    a source ``-b - 1`` is a leaf beyond the regularisation distance (singular kernel).
-    Gaussian-erf and singular use the kernels of this module, the other kernels
-    ``vortexhub.core.vpm.kernels.pair_qh``. With ``skip_self`` pairs at zero distance contribute
-    nothing (the singular kernel always skips them), else their r -> 0 limit.
-
-    Within a near leaf the sources are taken in ``blocks`` (see :func:`source_blocks`); a block
-    entirely beyond ``ksig`` pair cores from the target uses the singular kernel.
-    """
-    bptr, bse, bc, bs2 = blocks
-    # sis1, sis2: 1/sigma_j and 1/sigma_j^2 of the sources (used when alpha == 0)
-    kk2 = ksig * ksig
-    nl = tleaves.shape[0]
-    nchunk = min(nl, 512)
-    for ch in prange(nchunk):
-        acc = np.empty(12)
-        for li in range(ch, nl, nchunk):
-            a = tleaves[li]
-            for i in range(tstart[a], tstart[a] + tcount[a]):
-                xi = tx[i, 0]
-                yi = tx[i, 1]
-                zi = tx[i, 2]
-                ai = alpha * ts2[i]
-                acc[:] = 0.0
-                for q in range(ptr[a], ptr[a + 1]):
-                    b = src[q]
-                    sing = b < 0 or kernel_id == SINGULAR
-                    b = -b - 1 if b < 0 else b
-                    j0 = sstart[b]
-                    j1 = j0 + scount[b]
-                    if sing:
-                        r = _row_singular(xi, yi, zi, ai, sx, sy, sz, sgx, sgy, sgz, ss2, beta,
-                                          j0, j1, True, kernel_id)
-                        for k in range(12):
-                            acc[k] += r[k]
-                        continue
-                    # runs of consecutive blocks of one kind (singular / regularised)
-                    kb = bptr[b]
-                    while kb < bptr[b + 1]:
-                        far_run = _block_beyond(xi, yi, zi, ai, beta, bc, bs2, kb, kk2)
-                        ke = kb + 1
-                        while ke < bptr[b + 1] and _block_beyond(xi, yi, zi, ai, beta, bc, bs2,
-                                                                 ke, kk2) == far_run:
-                            ke += 1
-                        j0 = bse[kb, 0]
-                        j1 = bse[ke - 1, 1]
-                        if far_run:
-                            r = _row_singular(xi, yi, zi, ai, sx, sy, sz, sgx, sgy, sgz, ss2,
-                                              beta, j0, j1, True, kernel_id)
-                        elif kernel_id == GAUSSIAN_ERF and alpha == 0.0:
-                            r = _row_erf_src(xi, yi, zi, sx, sy, sz, sgx, sgy, sgz, sis1, sis2,
-                                             j0, j1, skip_self)
-                        elif kernel_id == GAUSSIAN_ERF:
-                            r = _row_erf(xi, yi, zi, ai, sx, sy, sz, sgx, sgy, sgz, ss2, beta,
-                                         j0, j1, skip_self, kernel_id)
-                        else:
-                            r = _row_generic(xi, yi, zi, ai, sx, sy, sz, sgx, sgy, sgz, ss2,
-                                             beta, j0, j1, skip_self, kernel_id)
-                        for k in range(12):
-                            acc[k] += r[k]
-                        kb = ke
-                for k in range(3):
-                    u[i, k] -= INV4PI * acc[k]
-                for k in range(9):
-                    J[i, k] -= INV4PI * acc[3 + k]
-
-
 @njit(cache=True)
 def source_blocks(x, sigma, start, count, nchild, size):
     """Split every leaf into blocks of ``size`` consecutive (Morton-sorted) sources.
@@ -440,3 +362,113 @@ def source_blocks(x, sigma, start, count, nchild, size):
             bc[kb, 3] = np.sqrt(r2)
             bs2[kb] = s2
     return bptr, bse, bc, bs2
+
+
+@njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
+def p2p(kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, alpha, beta,
+               tleaves, tstart, tcount, tcenter, sstart, scount, ptr, src, skip_self, ksig,
+               blocks, u, J):
+    """Add the near-field velocity ``u`` (M, 3) and gradient ``J`` (M, 9) at the sorted targets.
+
+    ``ptr``/``src`` list the source leaves of every target cell (CSR over the target cells);
+    a source ``-b - 1`` is a leaf beyond the regularisation distance (singular kernel).
+    Gaussian-erf and singular use the kernels of this module, the other kernels
+    ``vortexhub.core.vpm.kernels.pair_qh``. With ``skip_self`` pairs at zero distance contribute
+    nothing (the singular kernel always skips them), else their r -> 0 limit. ``sis1``,
+    ``sis2`` are 1/sigma_j and 1/sigma_j^2 of the sources (used when ``alpha`` == 0).
+
+    For every target leaf A the blocks (:func:`source_blocks`) of its near leaves are sorted
+    by their distance from the centre of A in pair cores, ``(d - r_block) / sigma_block``, and
+    their sources copied in that order into a structure-of-arrays scratch row (once per leaf,
+    used by all its targets). For a target, the blocks that may hold a source within ``ksig``
+    pair cores then form (nearly) a prefix of the row: the row is summed with the regularised
+    kernel up to the last such block and with the singular one after it. Two long unit-stride
+    rows per target vectorise fully, where many short runs spent most of their time in scalar
+    remainders and the 12 horizontal reductions. Leaves marked singular by the traversal
+    (``-b - 1``) go to the end of the row.
+    """
+    bptr, bse, bc, bs2 = blocks
+    kk2 = ksig * ksig
+    nl = tleaves.shape[0]
+    for li in prange(nl):  # one target leaf per iteration: no two write the same target
+        a = tleaves[li]
+        ns = 0
+        nbk = 0
+        for q in range(ptr[a], ptr[a + 1]):
+            b = src[q]
+            b = -b - 1 if b < 0 else b
+            ns += scount[b]
+            nbk += bptr[b + 1] - bptr[b]
+        amax = 0.0
+        for i in range(tstart[a], tstart[a] + tcount[a]):
+            amax = max(amax, alpha * ts2[i])
+        key = np.empty(nbk)
+        blk = np.empty(nbk, np.int64)
+        m = 0
+        for q in range(ptr[a], ptr[a + 1]):
+            b = src[q]
+            whole_far = b < 0 or kernel_id == SINGULAR
+            b = -b - 1 if b < 0 else b
+            for kb in range(bptr[b], bptr[b + 1]):
+                d = np.sqrt((tcenter[a, 0] - bc[kb, 0]) ** 2 + (tcenter[a, 1] - bc[kb, 1]) ** 2
+                            + (tcenter[a, 2] - bc[kb, 2]) ** 2) - bc[kb, 3]
+                key[m] = 1e300 if whole_far else d / np.sqrt(amax + beta * bs2[kb] + 1e-300)
+                blk[m] = kb
+                m += 1
+        perm = np.argsort(key)
+        bend = np.empty(nbk, np.int64)  # end of sorted block k in the row
+        rx = np.empty(ns)
+        ry = np.empty(ns)
+        rz = np.empty(ns)
+        rgx = np.empty(ns)
+        rgy = np.empty(ns)
+        rgz = np.empty(ns)
+        r2s = np.empty(ns)
+        ri1 = np.empty(ns)
+        ri2 = np.empty(ns)
+        k = 0
+        for m in range(nbk):
+            kb = blk[perm[m]]
+            for j in range(bse[kb, 0], bse[kb, 1]):
+                rx[k] = sx[j]
+                ry[k] = sy[j]
+                rz[k] = sz[j]
+                rgx[k] = sgx[j]
+                rgy[k] = sgy[j]
+                rgz[k] = sgz[j]
+                r2s[k] = ss2[j]
+                ri1[k] = sis1[j]
+                ri2[k] = sis2[j]
+                k += 1
+            bend[m] = k
+        for i in range(tstart[a], tstart[a] + tcount[a]):
+            xi = tx[i, 0]
+            yi = tx[i, 1]
+            zi = tx[i, 2]
+            ai = alpha * ts2[i]
+            nreg = 0
+            for m in range(nbk - 1, -1, -1):
+                pm = perm[m]
+                if key[pm] > 1e299:
+                    continue
+                kb = blk[pm]
+                d = np.sqrt((xi - bc[kb, 0]) ** 2 + (yi - bc[kb, 1]) ** 2
+                            + (zi - bc[kb, 2]) ** 2) - bc[kb, 3]
+                if not (d > 0.0 and d * d >= kk2 * (ai + beta * bs2[kb])):
+                    nreg = bend[m]
+                    break
+            if kernel_id == GAUSSIAN_ERF and alpha == 0.0:
+                r = _row_erf_src(xi, yi, zi, rx, ry, rz, rgx, rgy, rgz, ri1, ri2, 0, nreg,
+                                 skip_self)
+            elif kernel_id == GAUSSIAN_ERF:
+                r = _row_erf(xi, yi, zi, ai, rx, ry, rz, rgx, rgy, rgz, r2s, beta, 0, nreg,
+                             skip_self, kernel_id)
+            else:
+                r = _row_generic(xi, yi, zi, ai, rx, ry, rz, rgx, rgy, rgz, r2s, beta, 0, nreg,
+                                 skip_self, kernel_id)
+            s = _row_singular(xi, yi, zi, ai, rx, ry, rz, rgx, rgy, rgz, r2s, beta, nreg, ns,
+                              True, kernel_id)
+            for c in range(3):
+                u[i, c] -= INV4PI * (r[c] + s[c])
+            for c in range(9):
+                J[i, c] -= INV4PI * (r[3 + c] + s[3 + c])

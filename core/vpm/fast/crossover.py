@@ -10,11 +10,12 @@ import time
 
 import numpy as np
 
-# Measured 2026-12-13 11:15 UTC on the shared 2-core AMD EPYC (znver1, AVX2), load average 3-4,
+# Measured 2026-12-13 11:55 UTC on the shared 2-core AMD EPYC (znver1, AVX2), load average 3-5,
 # wake-like cloud, Gaussian-erf kernel, u and grad u, accuracy 1e-4, against
-# direct.induced_velocity_gradient at ~5e7 pairs/s (benchmarks/vpm_fast.py: 1862; an earlier
-# run at load 8 gave 3673). A faster direct kernel moves it up: re-measure.
-CROSSOVER_N = 1900
+# direct.induced_velocity_gradient (benchmarks/vpm_fast.py: 1740, after the sorted-row near
+# field; 1862 before it; an earlier run at load 8 gave 3673). A faster direct kernel moves it
+# up: re-measure.
+CROSSOVER_N = 1750
 
 
 def crossover_n():

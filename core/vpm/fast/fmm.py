@@ -42,7 +42,16 @@ _SETTINGS = (
 )
 LEAF_SIZE = 64
 BLOCK_SIZE = 16
-KSIG_TOL = 1.0
+# near-field cutoff: pairs are summed with the regularised kernel up to the distance k_sigma
+# where the kernel's relative deviation from the singular one falls below KSIG_TOL * accuracy
+# (at most KSIG_TOL_MAX). Measured at accuracy 1e-3, N = 20k (docs/theory_fast.md): the
+# added relative L2 error is ~0.008 KSIG_TOL * accuracy in u and in grad u (uniform cloud with
+# sigma = 2.5 spacing, the case with the most pairs beyond k_sigma); 10 adds < 0.1 accuracy.
+# Measured for the Gaussian kernels (exponential tail) only; the Winckelmans kernel's
+# algebraic tail (1 - g ~ 1.875 / rho^4) keeps the strict cutoff KSIG_TOL_ALGEBRAIC.
+KSIG_TOL = 10.0
+KSIG_TOL_MAX = 0.1
+KSIG_TOL_ALGEBRAIC = 1.0
 
 
 def fmm_settings(accuracy):
@@ -98,7 +107,9 @@ class _Plan:
 
     def __init__(self, tx, sx, ssig, tsig, kernel_id, accuracy, leaf_size):
         self.p, self.theta = fmm_settings(accuracy)
-        self.ksig = _cutoff(kernel_id, KSIG_TOL * accuracy)
+        ktol = KSIG_TOL if kernel_id in (kernels.GAUSSIAN, kernels.GAUSSIAN_ERF) \
+            else KSIG_TOL_ALGEBRAIC
+        self.ksig = _cutoff(kernel_id, min(ktol * float(accuracy), KSIG_TOL_MAX))
         self.stree = Octree(sx, ssig, leaf_size)
         same_points = tx is sx or (tx.shape == sx.shape and np.array_equal(tx, sx))
         if same_points and tsig is None:
@@ -148,12 +159,13 @@ def induced_velocity_gradient_fast(targets_x, src_x, src_gamma, src_sigma, kerne
     accuracy : float
         Target relative error [1]; sets the expansion order, the opening angle and the
         near-field distance (pairs closer than the distance where the kernel differs from the
-        singular one by 0.1 accuracy are summed exactly).
+        singular one by ``KSIG_TOL`` accuracy, at most ``KSIG_TOL_MAX``, are summed with the
+        regularised kernel).
     leaf_size : int
         Largest number of particles in a leaf [1].
     block_size : int
-        Near-field sources are taken in blocks of this many; a block beyond the regularisation
-        distance of a target uses the (cheaper) singular kernel [1].
+        Near-field sources are sorted in blocks of this many; the blocks beyond the
+        regularisation distance of a target use the (cheaper) singular kernel [1].
     stats : dict or None
         If given, filled with counts of the tree and of the interactions.
 
@@ -231,12 +243,12 @@ def induced_velocity_gradient_fast(targets_x, src_x, src_gamma, src_sigma, kerne
         ts2 = t.sigma * t.sigma
         alpha, beta = 0.5, 0.5
     blocks = source_blocks(s.x, s.sigma, s.start, s.count, s.nchild, block_size)
-    p2p(kid, t.x, ts2, np.ascontiguousarray(s.x[:, 0]), np.ascontiguousarray(s.x[:, 1]),
-        np.ascontiguousarray(s.x[:, 2]), np.ascontiguousarray(gs[:, 0]),
-        np.ascontiguousarray(gs[:, 1]), np.ascontiguousarray(gs[:, 2]), s.sigma * s.sigma,
-        1.0 / s.sigma, 1.0 / (s.sigma * s.sigma), alpha, beta, t.leaves, t.start, t.count,
-        s.start, s.count, plan.near_ptr, plan.near_src, bool(skip_self), plan.ksig, blocks,
-        u_s, j_s)
+    cols = (np.ascontiguousarray(s.x[:, 0]), np.ascontiguousarray(s.x[:, 1]),
+            np.ascontiguousarray(s.x[:, 2]), np.ascontiguousarray(gs[:, 0]),
+            np.ascontiguousarray(gs[:, 1]), np.ascontiguousarray(gs[:, 2]), s.sigma * s.sigma,
+            1.0 / s.sigma, 1.0 / (s.sigma * s.sigma))
+    p2p(kid, t.x, ts2, *cols, alpha, beta, t.leaves, t.start, t.count, t.center, s.start,
+        s.count, plan.near_ptr, plan.near_src, bool(skip_self), plan.ksig, blocks, u_s, j_s)
     lap("p2p")
     out_u[t.order] += u_s
     out_J[t.order] += j_s.reshape(m, 3, 3)
