@@ -18,4 +18,7 @@ plugins:
       velocity_N: [49.7, 0.0, 0.0]
       pitch: 4.2deg
       tilt: {canard: {type: sine, amplitude: 2.1deg, omega: 157}}
-  monitor: {use: monitors}
+  monitor:
+    use: monitors
+    config:                  # figures wing/CL_dominant_hz, canard/CL_dominant_hz (157/2pi = 24.99 Hz)
+      spectra: [{signal: aero/wing/CL, after: 0.04}, {signal: aero/canard/CL, after: 0.04}]

@@ -92,6 +92,22 @@ class SpanwiseReference(BaseModel):
         return tab[self.x_column][keep], tab[self.y_column][keep]
 
 
+class Spectrum(BaseModel):
+    """The dominant frequency of a recorded scalar (figure ``<signal>_dominant_hz``).
+
+    Parameters
+    ----------
+    signal : str
+        A scalar ``aero/`` signal the monitor records (``aero/wing/CL``).
+    after : float
+        Only samples at t >= ``after`` [s] are used (skip the start transient).
+    """
+
+    model_config = ConfigDict(extra="forbid")
+    signal: str
+    after: float = Field(0.0, ge=0.0)
+
+
 class AeroMonitorConfig(BaseModel):
     """``config:`` block of the aero monitor.
 
@@ -112,6 +128,9 @@ class AeroMonitorConfig(BaseModel):
         measured stations becomes the figure ``<surface>/<quantity>_rms`` (the computed values
         are interpolated on the positive-coordinate half), and the points are drawn on the
         spanwise plot.
+    spectra : list of Spectrum
+        Scalars whose dominant frequency (largest non-zero FFT bin of the mean-removed,
+        Hann-windowed, zero-padded history) becomes a figure.
     """
 
     model_config = ConfigDict(extra="forbid")
@@ -120,6 +139,7 @@ class AeroMonitorConfig(BaseModel):
     csv: bool = True
     span_coordinate: str | None = None
     reference: list[SpanwiseReference] = Field(default_factory=list)
+    spectra: list[Spectrum] = Field(default_factory=list)
 
 
 class AeroMonitor(Observer):
@@ -224,11 +244,33 @@ class AeroMonitor(Observer):
             for c in ("CL", "CD"):
                 if f"aero/{surf}/{c}" in self.columns:
                     out[f"{surf}/{c}"] = self._window_stats(f"aero/{surf}/{c}")[0]
+        for name in ("aero/CL", "aero/CD"):
+            if name in self.columns:
+                hist = self.history(name)
+                out[f"{name[5:]}_min"] = float(np.nanmin(hist))
+                out[f"{name[5:]}_max"] = float(np.nanmax(hist))
+        for spec in self.config.spectra:
+            if spec.signal in self.columns:
+                out[f"{spec.signal[5:]}_dominant_hz"] = self.dominant_frequency(spec)
         for ref in self.config.reference:
             rms = self.reference_rms(ref)
             if rms is not None:
                 out[f"{ref.surface}/{ref.quantity}_rms"] = rms
         return out
+
+    def dominant_frequency(self, spec: Spectrum) -> float:
+        """Frequency [Hz] of the largest non-zero FFT bin of ``spec.signal`` after
+        ``spec.after`` (mean removed, Hann window, zero-padded 16x for a finer bin spacing)."""
+        t = self.times_s
+        keep = t >= spec.after - 1e-12
+        y = self.history(spec.signal)[keep]
+        if y.size < 4:
+            return float("nan")
+        y = (y - y.mean()) * np.hanning(y.size)
+        n = 16 * y.size
+        freq = np.fft.rfftfreq(n, float(t[1] - t[0]))
+        power = np.abs(np.fft.rfft(y, n))
+        return float(freq[1:][np.argmax(power[1:])])
 
     def reference_rms(self, ref: SpanwiseReference) -> float | None:
         """RMS of (computed - measured) at the measured stations, last step; None if the

@@ -73,7 +73,9 @@ def test_figures_are_means_over_the_last_ten_percent(tmp_path):
     assert fig["wing/CL"] == pytest.approx(0.9 * np.mean(cl), abs=1e-14)
     assert fig["wing/CD"] == pytest.approx(0.004, abs=1e-15)
     assert fig["tail/CL"] == pytest.approx(0.1 * np.mean(cl), abs=1e-14)
-    assert set(fig) == {"CL", "CD", "CL_std_last_10pct", "wing/CL", "wing/CD", "tail/CL"}
+    assert fig["CL_min"] == pytest.approx(cl_history(t).min(), abs=1e-15)
+    assert set(fig) == {"CL", "CD", "CL_std_last_10pct", "wing/CL", "wing/CD", "tail/CL",
+                        "CL_min", "CL_max", "CD_min", "CD_max"}
 
 
 def test_spanwise_arrays_discovered_and_averaged(tmp_path):
@@ -182,3 +184,16 @@ def test_spanwise_reference_with_a_wrong_column_is_refused(tmp_path):
         {"reference": [{"surface": "wing", "file": str(ref), "x_column": "y", "y_column": "b"}]})
     with pytest.raises(ValueError, match="no column y"):
         config.reference[0].points()
+
+
+def test_extremes_and_dominant_frequency(tmp_path):
+    # CL(t) = 0.238 + 0.05 exp(-t/0.05) cos(60 t): after the transient the spectrum peaks at
+    # 60/(2 pi) = 9.55 Hz; the resolution of 16x zero padding over 0.1..0.4 s is ~0.2 Hz.
+    config = AeroMonitor.Config.model_validate({"spectra": [{"signal": "aero/CL",
+                                                              "after": 0.1}]})
+    mon = _run(tmp_path, steps=199, config=config)
+    fig = mon.summary()
+    t = np.arange(200) * 0.002
+    assert fig["CL_max"] == pytest.approx(cl_history(t).max(), rel=1e-12)
+    assert fig["CD_min"] == pytest.approx(0.005, rel=1e-12)
+    assert fig["CL_dominant_hz"] == pytest.approx(60 / (2 * np.pi), abs=0.4)
