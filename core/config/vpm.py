@@ -35,8 +35,10 @@ class EvaluatorSettings(BaseModel):
         Relative accuracy asked of the fast evaluator [1].
     crossover_n : int, optional
         Size above which ``auto`` uses the fast evaluator; None = the measured default.
-    precision : {"float64", "float32"}
-        Arithmetic of the pair loops.
+
+    The pair loops are float64: a float32 near field was measured (1.6e-7 extra relative error
+    in u, 4e-7 in ∇u) but numba did not vectorise it on this CPU and it was 1.4x slower, so it
+    is not offered (docs/theory_fast.md).
     """
 
     model_config = ConfigDict(extra="forbid")
@@ -44,7 +46,6 @@ class EvaluatorSettings(BaseModel):
     mode: Literal["auto", "direct", "fast"] = "auto"
     accuracy: float = Field(default=1e-4, gt=0.0, lt=1.0)
     crossover_n: int | None = Field(default=None, ge=1)
-    precision: Literal["float64", "float32"] = "float64"
 
 
 class VPMSettings(BaseModel):

@@ -90,9 +90,6 @@ def evaluate(source, kernel_id: int, settings: EvaluatorSettings | None = None,
     else:
         sx, sg, ss = source.x, source.gamma, source.sigma
     tx = sx if targets_x is None else targets_x
-    if settings.precision != "float64":
-        raise NotImplementedError("evaluator precision 'float32' is not implemented yet; "
-                                  "use precision: float64")
     if len(sx) == 0:
         m = np.asarray(tx).reshape(-1, 3).shape[0]
         u = np.zeros((m, 3)) if out_u is None else out_u

@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from pydantic import ValidationError
 
 from vortexhub.core.config.vpm import EvaluatorSettings
 from vortexhub.core.vpm import direct
@@ -33,7 +34,7 @@ def test_evaluate_field_and_arrays_agree_with_direct():
     assert np.all(u0 == 0) and J0.shape == (7, 3, 3)
 
 
-def test_float32_is_refused_clearly():
-    with pytest.raises(NotImplementedError, match="precision 'float32' is not implemented"):
-        evaluate((np.zeros((1, 3)), np.ones((1, 3)), np.ones(1)), GAUSSIAN_ERF,
-                 EvaluatorSettings(precision="float32"))
+def test_float32_is_refused_before_the_run():
+    # no float32 mode is offered (it was slower here); asking for one is a config error
+    with pytest.raises(ValidationError, match="precision"):
+        EvaluatorSettings(precision="float32")
