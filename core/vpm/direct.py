@@ -32,46 +32,21 @@ singular 0.29 G pairs/s. See docs/theory_vpm.md §3 for the roofline.
 import numpy as np
 from numba import njit, prange
 
+from vortexhub.core.vpm.inputs import checked
 from vortexhub.core.vpm.kernels import _INV_4PI, SINGULAR, pair_q, pair_qh
 
 
-def _soa(a, name, n=None):
-    a = np.asarray(a, dtype=np.float64)
-    if a.ndim != 2 or a.shape[1] != 3 or (n is not None and a.shape[0] != n):
-        want = f"({n}, 3)" if n is not None else "(N, 3)"
-        raise ValueError(f"{name} must have shape {want}, got {a.shape}")
+def _soa(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return (np.ascontiguousarray(a[:, 0]), np.ascontiguousarray(a[:, 1]),
             np.ascontiguousarray(a[:, 2]))
 
 
-def _prepare(targets_x, src_x, src_gamma, src_sigma, target_sigma, out_u, out_J, want_J):
-    tx, ty, tz = _soa(targets_x, "targets_x")
-    m = tx.shape[0]
-    sx, sy, sz = _soa(src_x, "src_x")
-    n = sx.shape[0]
-    gx, gy, gz = _soa(src_gamma, "src_gamma", n)
-    sig = np.ascontiguousarray(np.asarray(src_sigma, dtype=np.float64).reshape(-1))
-    if sig.shape[0] != n:
-        raise ValueError(f"src_sigma must have shape ({n},), got {np.shape(src_sigma)}")
-    if n and not np.all(sig > 0.0):
-        raise ValueError("src_sigma must be > 0 everywhere")
-    if target_sigma is None:
-        tsig = np.zeros(0)
-    else:
-        tsig = np.ascontiguousarray(np.asarray(target_sigma, dtype=np.float64).reshape(-1))
-        if tsig.shape[0] != m:
-            raise ValueError(f"target_sigma must have shape ({m},), got {np.shape(target_sigma)}")
-    if out_u is None:
-        out_u = np.empty((m, 3))
-    elif out_u.shape != (m, 3) or out_u.dtype != np.float64:
-        raise ValueError(f"out_u must be a float64 array of shape ({m}, 3)")
-    if want_J:
-        if out_J is None:
-            out_J = np.empty((m, 3, 3))
-        elif out_J.shape != (m, 3, 3) or out_J.dtype != np.float64:
-            raise ValueError(f"out_J must be a float64 array of shape ({m}, 3, 3)")
-    src = (sx, sy, sz, gx, gy, gz, sig * sig, 1.0 / sig)
-    return (tx, ty, tz), tsig, src, out_u, out_J
+def _prepare(targets_x, src_x, src_gamma, src_sigma, kernel_id, target_sigma, out_u, out_J,
+             want_J):
+    tx, sx, gam, sig, tsig, kid, out_u, out_J = checked(
+        targets_x, src_x, src_gamma, src_sigma, kernel_id, target_sigma, out_u, out_J, want_J)
+    src = (*_soa(sx), *_soa(gam), sig * sig, 1.0 / sig)
+    return _soa(tx), np.zeros(0) if tsig is None else tsig, src, kid, out_u, out_J
 
 
 def _make_uj(kid, pairwise, mask_q):
@@ -204,9 +179,6 @@ _LOOPS = {}
 
 def _loop(grad, kid, pairwise, skip_self):
     """The compiled loop for (gradient?, kernel, core rule, self rule), built on first use."""
-    kid = int(kid)
-    if kid not in (0, 1, 2, 3):
-        raise ValueError(f"unknown kernel id {kid}; expected 0..3 (see kernels.KERNEL_IDS)")
     mask_q = bool(skip_self) or kid == SINGULAR
     key = (grad, kid, bool(pairwise), mask_q if grad else True)
     if key not in _LOOPS:
@@ -241,9 +213,9 @@ def induced_velocity_gradient(targets_x, src_x, src_gamma, src_sigma, kernel_id,
     u : (M, 3) array [m/s]
     J : (M, 3, 3) array [1/s], J[i, a, b] = ∂u_a/∂x_b.
     """
-    t, tsig, src, out_u, out_J = _prepare(targets_x, src_x, src_gamma, src_sigma, target_sigma,
-                                          out_u, out_J, True)
-    loop = _loop(True, kernel_id, target_sigma is not None, skip_self)
+    t, tsig, src, kid, out_u, out_J = _prepare(targets_x, src_x, src_gamma, src_sigma,
+                                               kernel_id, target_sigma, out_u, out_J, True)
+    loop = _loop(True, kid, target_sigma is not None, skip_self)
     loop(t[0], t[1], t[2], tsig * tsig, *src, bool(accumulate), out_u, out_J)
     return out_u, out_J
 
@@ -259,8 +231,8 @@ def induced_velocity(targets_x, src_x, src_gamma, src_sigma, kernel_id, target_s
     -------
     u : (M, 3) array [m/s]
     """
-    t, tsig, src, out_u, _ = _prepare(targets_x, src_x, src_gamma, src_sigma, target_sigma,
-                                      out_u, None, False)
-    loop = _loop(False, kernel_id, target_sigma is not None, skip_self)
+    t, tsig, src, kid, out_u, _ = _prepare(targets_x, src_x, src_gamma, src_sigma, kernel_id,
+                                           target_sigma, out_u, None, False)
+    loop = _loop(False, kid, target_sigma is not None, skip_self)
     loop(t[0], t[1], t[2], tsig * tsig, *src, bool(accumulate), out_u)
     return out_u

@@ -26,6 +26,7 @@ from vortexhub.core.vpm.fast._multiindex import tables
 from vortexhub.core.vpm.fast._nearfield import p2p, source_blocks
 from vortexhub.core.vpm.fast._traverse import dual_traverse, to_csr
 from vortexhub.core.vpm.fast._tree import Octree
+from vortexhub.core.vpm.inputs import checked
 
 # accuracy -> (expansion order p, opening criterion theta), calibrated on the hardest case met:
 # uniform random particles and strengths in a cube with small cores (sigma = 0.3 spacing, so
@@ -90,16 +91,6 @@ def _cutoff(kernel_id, tol):
     if key not in _CUTOFF_CACHE:
         _CUTOFF_CACHE[key] = far_cutoff(*key)
     return _CUTOFF_CACHE[key]
-
-
-def _as_points(a, name, n=None):
-    a = np.asarray(a, dtype=np.float64)
-    if a.ndim != 2 or a.shape[1] != 3 or (n is not None and a.shape[0] != n):
-        want = f"({n}, 3)" if n is not None else "(N, 3)"
-        raise ValueError(f"{name} must have shape {want}, got {a.shape}")
-    if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} must be finite")
-    return a
 
 
 class _Plan:
@@ -174,34 +165,11 @@ def induced_velocity_gradient_fast(targets_x, src_x, src_gamma, src_sigma, kerne
     u : (M, 3) array [m/s]
     J : (M, 3, 3) array [1/s], J[i, a, b] = ∂u_a/∂x_b.
     """
-    tx = _as_points(targets_x, "targets_x")
-    sx = _as_points(src_x, "src_x")
+    tx, sx, gam, ssig, tsig, kid, out_u, out_J = checked(
+        targets_x, src_x, src_gamma, src_sigma, kernel_id, target_sigma, out_u, out_J, True)
     m, n = tx.shape[0], sx.shape[0]
-    gam = _as_points(src_gamma, "src_gamma", n)
-    ssig = np.asarray(src_sigma, dtype=np.float64).reshape(-1)
-    if ssig.shape[0] != n:
-        raise ValueError(f"src_sigma must have shape ({n},), got {np.shape(src_sigma)}")
-    if n and not np.all(ssig > 0.0):
-        raise ValueError("src_sigma must be > 0 everywhere")
-    tsig = None
-    if target_sigma is not None:
-        tsig = np.asarray(target_sigma, dtype=np.float64).reshape(-1)
-        if tsig.shape[0] != m:
-            raise ValueError(f"target_sigma must have shape ({m},), got {np.shape(target_sigma)}")
-    kid = int(kernel_id)
-    if kid not in kernels.KERNEL_IDS.values():
-        raise ValueError(f"kernel_id must be one of {sorted(kernels.KERNEL_IDS.values())}")
-    if out_u is None:
-        out_u = np.zeros((m, 3))
-    elif out_u.shape != (m, 3) or out_u.dtype != np.float64:
-        raise ValueError(f"out_u must be a float64 array of shape ({m}, 3)")
-    elif not accumulate:
+    if not accumulate:
         out_u[...] = 0.0
-    if out_J is None:
-        out_J = np.zeros((m, 3, 3))
-    elif out_J.shape != (m, 3, 3) or out_J.dtype != np.float64:
-        raise ValueError(f"out_J must be a float64 array of shape ({m}, 3, 3)")
-    elif not accumulate:
         out_J[...] = 0.0
     if m == 0 or n == 0:
         return out_u, out_J
