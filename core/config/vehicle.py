@@ -35,7 +35,7 @@ from vortexhub.core.config.mass import MassProperties
 from vortexhub.core.geometry.airfoil import Polar, load_polar_csv, neuralfoil_polar
 from vortexhub.core.geometry.wing import WingGeometry, mesh_wing
 from vortexhub.core.kinematics.systems import TiltingSystem
-from vortexhub.core.kinematics.vehicle import Reference, Surface, Vehicle
+from vortexhub.core.kinematics.vehicle import Reference, Surface, Vehicle, check_tilting
 
 __all__ = ["AirfoilConfig", "ReferenceConfig", "SurfaceConfig", "TiltConfig", "VehicleConfig",
            "build_vehicle", "resolve_data_path"]
@@ -209,17 +209,8 @@ class VehicleConfig(_Strict):
 
     @model_validator(mode="after")
     def _systems(self):
-        names = set(self.surfaces)
-        seen: dict[str, str] = {}
-        for sys_name, sys in self.tilting.items():
-            for s in sys.surfaces:
-                if s not in names:
-                    raise ValueError(f"tilting.{sys_name}: unknown surface {s!r} "
-                                     f"(surfaces: {', '.join(sorted(names))})")
-                if s in seen:
-                    raise ValueError(f"surface {s!r} is in two tilting systems "
-                                     f"({seen[s]}, {sys_name})")
-                seen[s] = sys_name
+        names = sorted(self.surfaces)
+        check_tilting(names, {n: sys.surfaces for n, sys in self.tilting.items()})
         for s in names:
             if "/" in s or not s:
                 raise ValueError(f"surface name {s!r}: no '/' allowed (it becomes a signal name)")

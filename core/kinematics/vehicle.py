@@ -102,6 +102,38 @@ class Reference:
     point_B: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
+def check_tilting(surface_names, systems) -> dict[str, str]:
+    """Check that tilting systems name existing surfaces, each surface in one system at most.
+
+    Parameters
+    ----------
+    surface_names : iterable of str
+    systems : mapping of system name -> list of surface names
+
+    Returns
+    -------
+    dict
+        Surface name -> name of its tilting system.
+
+    Raises
+    ------
+    ValueError
+        Naming the system and the surface at fault.
+    """
+    names = list(surface_names)
+    owner: dict[str, str] = {}
+    for sys_name, members in systems.items():
+        for sname in members:
+            if sname not in names:
+                raise ValueError(f"tilting system {sys_name!r}: unknown surface {sname!r} "
+                                 f"(surfaces: {', '.join(names)})")
+            if sname in owner:
+                raise ValueError(f"surface {sname!r} is in two tilting systems "
+                                 f"({owner[sname]!r}, {sys_name!r})")
+            owner[sname] = sys_name
+    return owner
+
+
 @dataclass
 class Vehicle:
     """Surfaces, tilting systems and reference values.
@@ -121,16 +153,7 @@ class Vehicle:
         names = [s.name for s in self.surfaces]
         if len(set(names)) != len(names):
             raise ValueError(f"surface names must be unique, got {names}")
-        owner: dict[str, str] = {}
-        for sys in self.tilting:
-            for sname in sys.surfaces:
-                if sname not in names:
-                    raise ValueError(f"tilting system {sys.name!r}: unknown surface {sname!r} "
-                                     f"(surfaces: {', '.join(names)})")
-                if sname in owner:
-                    raise ValueError(f"surface {sname!r} is in two tilting systems "
-                                     f"({owner[sname]!r}, {sys.name!r})")
-                owner[sname] = sys.name
+        check_tilting(names, {sys.name: sys.surfaces for sys in self.tilting})
         self._tilt_of = {sname: sys for sys in self.tilting for sname in sys.surfaces}
         if self.reference is None:
             m = self.surfaces[0].mesh
