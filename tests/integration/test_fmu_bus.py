@@ -22,16 +22,6 @@ DT_NS, DT = 10_000_000, 0.01
 GAINS = {"kp": 20.0, "ki": 10.0, "kd": 3.0}
 
 
-@pytest.fixture(scope="session")
-def fmus(tmp_path_factory):
-    """Shipped FMUs built once per session (shared cache folder with the other FMU tests)."""
-    try:
-        build.find_compiler()
-    except build.FMUBuildError as exc:
-        pytest.skip(f"test FMUs need a C compiler: {exc}")
-    out = tmp_path_factory.getbasetemp() / "fmus"
-    return {(n, v): build.build_fmu(n, v, out) for n in ("pid", "smd") for v in (2, 3)}
-
 
 class Target(Plugin):
     """ctrl/target [m]: 0, then 1 from t = 0.5 s."""

@@ -7,20 +7,9 @@ import numpy as np
 import pytest
 
 from vortexhub.adapters.fmi import FMU, FMIError, read_model_info
-from vortexhub.plugins.fmu.build import FMUBuildError, build_fmu, find_compiler
 
 VERSIONS = (2, 3)
 
-
-@pytest.fixture(scope="session")
-def fmus(tmp_path_factory):
-    """Every shipped FMU in both FMI versions, built once per session (shared cache folder)."""
-    try:
-        find_compiler()
-    except FMUBuildError as exc:
-        pytest.skip(f"test FMUs need a C compiler: {exc}")
-    out = tmp_path_factory.getbasetemp() / "fmus"
-    return {(n, v): build_fmu(n, v, out) for n in ("pid", "smd") for v in VERSIONS}
 
 
 def _smd_analytic(t, m, c, k, x0, v0, force):

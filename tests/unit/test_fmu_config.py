@@ -21,16 +21,6 @@ from vortexhub.plugins.fmu.plugin import FMUPlugin
 USE = "vortexhub.plugins.fmu.plugin:FMUPlugin"
 
 
-@pytest.fixture(scope="session")
-def fmus(tmp_path_factory):
-    """Shipped FMUs built once per session (shared cache folder with the other FMU tests)."""
-    try:
-        build.find_compiler()
-    except build.FMUBuildError as exc:
-        pytest.skip(f"test FMUs need a C compiler: {exc}")
-    out = tmp_path_factory.getbasetemp() / "fmus"
-    return {(n, v): build.build_fmu(n, v, out) for n in ("pid", "smd") for v in (2, 3)}
-
 
 def _problems(data) -> str:
     with pytest.raises(ValidationError) as info:
