@@ -36,9 +36,13 @@ class EvaluatorSettings(BaseModel):
     crossover_n : int, optional
         Size above which ``auto`` uses the fast evaluator; None = the measured default.
 
-    The pair loops are float64: a float32 near field was measured (1.6e-7 extra relative error
-    in u, 4e-7 in ∇u) but numba did not vectorise it on this CPU and it was 1.4x slower, so it
-    is not offered (docs/theory_fast.md).
+    precision : {"auto", "float64", "float32"}
+        Arithmetic of the pair loops (the FMM's far field is always float64). ``auto``: the
+        direct sum in float64 (it is the exact reference), the FMM's near field in float32 for
+        the Gaussian-erf kernel when ``accuracy >= 1e-4`` (it adds ~1e-7 relative error;
+        ``vortexhub.core.vpm.fast.fmm.near_precision``). ``float32`` (Gaussian-erf and singular
+        kernels only): both in float32, about 2.7x the direct pair rate on AVX2, relative error
+        ~1e-6 (erf; singular ~1e-5 from its close pairs). See docs/theory_fast.md.
     """
 
     model_config = ConfigDict(extra="forbid")
@@ -46,6 +50,7 @@ class EvaluatorSettings(BaseModel):
     mode: Literal["auto", "direct", "fast"] = "auto"
     accuracy: float = Field(default=1e-4, gt=0.0, lt=1.0)
     crossover_n: int | None = Field(default=None, ge=1)
+    precision: Literal["auto", "float64", "float32"] = "auto"
 
 
 class VPMSettings(BaseModel):
@@ -115,4 +120,9 @@ class VPMSettings(BaseModel):
         if self.kernel == "singular" and self.viscous != "inviscid":
             raise ValueError("kernel: 'singular' has no core to spread or exchange; "
                              "use viscous: 'inviscid' or a regularised kernel")
+        if self.evaluator.precision == "float32" and self.kernel not in ("gaussian_erf",
+                                                                          "singular"):
+            raise ValueError(f"evaluator.precision: 'float32' exists for the kernels "
+                             f"'gaussian_erf' and 'singular' only, not {self.kernel!r}; use "
+                             "'auto' or 'float64'")
         return self

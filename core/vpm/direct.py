@@ -32,8 +32,14 @@ singular 0.29 G pairs/s. See docs/theory_vpm.md §3 for the roofline.
 import numpy as np
 from numba import njit, prange
 
+from vortexhub.core.vpm._single import row_erf_f32, row_singular_f32
+from vortexhub.core.vpm.fast._tree import morton_keys
 from vortexhub.core.vpm.inputs import checked
-from vortexhub.core.vpm.kernels import _INV_4PI, SINGULAR, pair_q, pair_qh
+from vortexhub.core.vpm.kernels import _INV_4PI, GAUSSIAN_ERF, SINGULAR, pair_q, pair_qh
+
+PRECISIONS = ("float64", "float32")
+F32_KERNELS = (GAUSSIAN_ERF, SINGULAR)
+F32_TARGET_BLOCK = 128
 
 
 def _soa(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -174,6 +180,75 @@ def _make_u(kid, pairwise):
     return u_only
 
 
+@njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
+def _uj_f32(order, tx, tsig2, sx, gx, gy, gz, s2, i1, i2, erf, pairwise, skip, accumulate,
+            out_u, out_J):
+    """float32 u + ∇u: targets in blocks of ``F32_TARGET_BLOCK`` consecutive ``order`` entries
+    (Morton order, so a block is compact); per block the sources' offsets from the block's
+    centre are formed in float64 and stored in float32, then every target of the block sums
+    one float32 row over all sources (``vortexhub.core.vpm._single``)."""
+    m = order.shape[0]
+    n = sx.shape[0]
+    nb = (m + F32_TARGET_BLOCK - 1) // F32_TARGET_BLOCK
+    f32 = np.float32
+    beta = f32(0.5)
+    for b in prange(nb):
+        k0 = b * F32_TARGET_BLOCK
+        k1 = min(m, k0 + F32_TARGET_BLOCK)
+        lo = np.full(3, np.inf)
+        hi = np.full(3, -np.inf)
+        for k in range(k0, k1):
+            for a in range(3):
+                lo[a] = min(lo[a], tx[order[k], a])
+                hi[a] = max(hi[a], tx[order[k], a])
+        cx = 0.5 * (lo[0] + hi[0])
+        cy = 0.5 * (lo[1] + hi[1])
+        cz = 0.5 * (lo[2] + hi[2])
+        rx = np.empty(n, f32)
+        ry = np.empty(n, f32)
+        rz = np.empty(n, f32)
+        for j in range(n):
+            rx[j] = sx[j, 0] - cx
+            ry[j] = sx[j, 1] - cy
+            rz[j] = sx[j, 2] - cz
+        for k in range(k0, k1):
+            i = order[k]
+            xf = f32(tx[i, 0] - cx)
+            yf = f32(tx[i, 1] - cy)
+            zf = f32(tx[i, 2] - cz)
+            if erf:
+                ai = f32(0.5 * tsig2[i]) if pairwise else f32(0.0)
+                r = row_erf_f32(xf, yf, zf, ai, beta, rx, ry, rz, gx, gy, gz, s2, i1, i2, 0, n,
+                                skip, pairwise)
+            else:
+                r = row_singular_f32(xf, yf, zf, rx, ry, rz, gx, gy, gz, 0, n)
+            c = -_INV_4PI
+            if not accumulate:
+                for a in range(3):
+                    out_u[i, a] = 0.0
+                    for q in range(3):
+                        out_J[i, a, q] = 0.0
+            for a in range(3):
+                out_u[i, a] += c * np.float64(r[a])
+                for q in range(3):
+                    out_J[i, a, q] += c * np.float64(r[3 + 3 * a + q])
+
+
+def _f32_sources(src_x, src_gamma, src_sigma, kid):
+    if kid not in F32_KERNELS:
+        raise ValueError("precision 'float32' exists for the gaussian_erf and singular kernels "
+                         f"only (kernel id {kid} asked for); use precision 'float64'")
+    g = np.ascontiguousarray(src_gamma, dtype=np.float32)
+    s2 = src_sigma * src_sigma
+    return (g[:, 0].copy(), g[:, 1].copy(), g[:, 2].copy(), s2.astype(np.float32),
+            (1.0 / src_sigma).astype(np.float32), (1.0 / s2).astype(np.float32))
+
+
+def _check_precision(precision):
+    if precision not in PRECISIONS:
+        raise ValueError(f"precision must be one of {PRECISIONS}, got {precision!r}")
+
+
 _LOOPS = {}
 
 
@@ -188,7 +263,7 @@ def _loop(grad, kid, pairwise, skip_self):
 
 def induced_velocity_gradient(targets_x, src_x, src_gamma, src_sigma, kernel_id,
                               target_sigma=None, out_u=None, out_J=None, skip_self=True,
-                              accumulate=False):
+                              accumulate=False, precision="float64"):
     """Velocity and velocity gradient induced by particles at targets (direct sum, O(M N)).
 
     Parameters
@@ -207,12 +282,27 @@ def induced_velocity_gradient(targets_x, src_x, src_gamma, src_sigma, kernel_id,
         (M, 3) and (M, 3, 3) float64 outputs, overwritten (or added to if ``accumulate``).
     skip_self : bool
         Zero-distance pairs contribute nothing (True) or their regular r → 0 limit (False).
+    precision : {"float64", "float32"}
+        Arithmetic of the pair loop. float32 (Gaussian-erf and singular kernels): pair offsets
+        from a nearby centre, kernel and row sums in float32, results added in float64; about
+        2.7x the pair rate of float64 on AVX2 for a relative L2 error of ~1e-7 in u and ∇u
+        (Gaussian-erf; measured in ``benchmarks/vpm_direct.py``, bounded in the tests).
 
     Returns
     -------
     u : (M, 3) array [m/s]
     J : (M, 3, 3) array [1/s], J[i, a, b] = ∂u_a/∂x_b.
     """
+    _check_precision(precision)
+    if precision == "float32":
+        tx, sx, gam, sig, tsig, kid, out_u, out_J = checked(
+            targets_x, src_x, src_gamma, src_sigma, kernel_id, target_sigma, out_u, out_J, True)
+        cols = _f32_sources(sx, gam, sig, kid)
+        order = np.argsort(morton_keys(tx), kind="stable") if len(tx) else np.zeros(0, np.int64)
+        ts2 = np.zeros(len(tx)) if tsig is None else tsig * tsig
+        _uj_f32(order, tx, ts2, sx, *cols, kid == GAUSSIAN_ERF, tsig is not None,
+                bool(skip_self), bool(accumulate), out_u, out_J)
+        return out_u, out_J
     t, tsig, src, kid, out_u, out_J = _prepare(targets_x, src_x, src_gamma, src_sigma,
                                                kernel_id, target_sigma, out_u, out_J, True)
     loop = _loop(True, kid, target_sigma is not None, skip_self)
@@ -221,16 +311,25 @@ def induced_velocity_gradient(targets_x, src_x, src_gamma, src_sigma, kernel_id,
 
 
 def induced_velocity(targets_x, src_x, src_gamma, src_sigma, kernel_id, target_sigma=None,
-                     out_u=None, skip_self=True, accumulate=False):
+                     out_u=None, skip_self=True, accumulate=False, precision="float64"):
     """Velocity induced by particles at targets (direct sum); see ``induced_velocity_gradient``.
 
     Pair core rule: σ_ij = σ_j when ``target_sigma`` is None, else sqrt((σ_i² + σ_j²)/2).
     Zero-distance pairs contribute nothing (u has no r → 0 self term for any kernel).
+    ``precision="float32"`` runs the float32 u + ∇u loop and returns its u.
 
     Returns
     -------
     u : (M, 3) array [m/s]
     """
+    _check_precision(precision)
+    if precision == "float32":
+        m = np.shape(targets_x)[0] if np.ndim(targets_x) == 2 else 0
+        u, _ = induced_velocity_gradient(targets_x, src_x, src_gamma, src_sigma, kernel_id,
+                                         target_sigma=target_sigma, out_u=out_u,
+                                         out_J=np.zeros((m, 3, 3)), skip_self=skip_self,
+                                         accumulate=accumulate, precision="float32")
+        return u
     t, tsig, src, kid, out_u, _ = _prepare(targets_x, src_x, src_gamma, src_sigma, kernel_id,
                                            target_sigma, out_u, None, False)
     loop = _loop(False, kid, target_sigma is not None, skip_self)

@@ -8,6 +8,9 @@ the choice between the O(N²) direct sum (``vortexhub.core.vpm.direct``) and the
 - ``mode="fast"``: always the fast evaluator, at relative accuracy ``accuracy``.
 - ``mode="auto"``: fast when targets x sources exceed the square of the crossover
   (``crossover_n``, or the measured ``vortexhub.core.vpm.fast.CROSSOVER_N``), else direct.
+
+``precision`` picks the pair loops' arithmetic: ``auto`` = direct in float64, the FMM near field
+as ``vortexhub.core.vpm.fast.fmm.near_precision`` decides; ``float64``/``float32`` for both.
 """
 
 from __future__ import annotations
@@ -106,12 +109,14 @@ def evaluate(source, kernel_id: int, settings: EvaluatorSettings | None = None,
                                "is not available")
         u, J = fast.induced_velocity_gradient_fast(
             tx, sx, sg, ss, kernel_id, target_sigma=target_sigma, out_u=out_u, out_J=out_J,
-            skip_self=skip_self, accuracy=settings.accuracy)
+            skip_self=skip_self, accuracy=settings.accuracy, precision=settings.precision)
         return u, (J if gradient else None)
+    precision = "float64" if settings.precision == "auto" else settings.precision
     if gradient:
         return direct.induced_velocity_gradient(tx, sx, sg, ss, kernel_id,
                                                 target_sigma=target_sigma, out_u=out_u,
-                                                out_J=out_J, skip_self=skip_self)
+                                                out_J=out_J, skip_self=skip_self,
+                                                precision=precision)
     u = direct.induced_velocity(tx, sx, sg, ss, kernel_id, target_sigma=target_sigma,
-                                out_u=out_u, skip_self=skip_self)
+                                out_u=out_u, skip_self=skip_self, precision=precision)
     return u, None

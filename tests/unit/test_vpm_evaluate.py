@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from pydantic import ValidationError
 
-from vortexhub.core.config.vpm import EvaluatorSettings
+from vortexhub.core.config.vpm import EvaluatorSettings, VPMSettings
 from vortexhub.core.vpm import direct
 from vortexhub.core.vpm.evaluate import choose, evaluate
 from vortexhub.core.vpm.field import ParticleField
@@ -34,7 +34,23 @@ def test_evaluate_field_and_arrays_agree_with_direct():
     assert np.all(u0 == 0) and J0.shape == (7, 3, 3)
 
 
-def test_float32_is_refused_before_the_run():
-    # no float32 mode is offered (it was slower here); asking for one is a config error
+def test_precision_is_checked_before_the_run():
     with pytest.raises(ValidationError, match="precision"):
-        EvaluatorSettings(precision="float32")
+        EvaluatorSettings(precision="float16")
+    with pytest.raises(ValidationError, match="float32.*gaussian_erf.*winckelmans"):
+        VPMSettings(kernel="winckelmans", evaluator={"precision": "float32"})
+    assert VPMSettings(evaluator={"precision": "float32"}).evaluator.precision == "float32"
+
+
+@pytest.mark.parametrize("mode", ["direct", "fast"])
+def test_float32_precision_reaches_the_evaluators(mode):
+    # float32 pair loops: same result as float64 to ~1e-6 (their contract, see
+    # tests/unit/test_vpm_single.py), and not bit-identical (so the setting did take effect)
+    rng = np.random.default_rng(4)
+    x, g, s = rng.random((400, 3)), rng.normal(size=(400, 3)), np.full(400, 0.1)
+    u64, J64 = evaluate((x, g, s), GAUSSIAN_ERF, EvaluatorSettings(mode=mode, accuracy=1e-6))
+    u32, J32 = evaluate((x, g, s), GAUSSIAN_ERF, EvaluatorSettings(mode=mode, accuracy=1e-6,
+                                                                  precision="float32"))
+    err = np.linalg.norm(u32 - u64) / np.linalg.norm(u64)
+    assert 0.0 < err < 1e-5
+    assert np.linalg.norm(J32 - J64) / np.linalg.norm(J64) < 1e-5

@@ -119,10 +119,12 @@ def test_degenerate_inputs():
     x = rng.random((7, 3))
     g = rng.standard_normal((7, 3))
     s = np.full(7, 0.2)
-    u, J = induced_velocity_gradient_fast(x, x, g, s, ERF)
+    u, J = induced_velocity_gradient_fast(x, x, g, s, ERF, precision="float64")
     ud, Jd = direct(x, x, g, s, ERF)
     np.testing.assert_allclose(u, ud, rtol=1e-12, atol=1e-14)
     np.testing.assert_allclose(J, Jd, rtol=1e-12, atol=1e-14)
+    u, J = induced_velocity_gradient_fast(x, x, g, s, ERF)  # float32 rows (test_vpm_single.py)
+    assert rel(u, ud) < 3e-6 and rel(J, Jd) < 3e-6
     # all particles in one tiny cluster (deeper than the Morton resolution) plus a far cloud
     xc = np.concatenate([1e-13 * rng.random((300, 3)), 10.0 + rng.random((300, 3))])
     gc = rng.standard_normal((600, 3))

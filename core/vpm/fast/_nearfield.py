@@ -21,6 +21,7 @@ from math import erfc, exp, factorial, pi, sqrt
 import numpy as np
 from numba import njit, prange
 
+from vortexhub.core.vpm._single import row_erf_f32, row_singular_f32
 from vortexhub.core.vpm.kernels import GAUSSIAN_ERF, SINGULAR, pair_qh
 
 SQ2PI = sqrt(2.0 / pi)
@@ -364,10 +365,68 @@ def source_blocks(x, sigma, start, count, nchild, size):
     return bptr, bse, bc, bs2
 
 
+@njit(cache=True, inline="always")
+def _leaf_row_order(a, kernel_id, alpha, beta, ts2, tstart, tcount, tcenter, scount, ptr, src,
+                    blocks):
+    """Order of the near source blocks of target leaf ``a`` in its scratch row (see ``p2p``).
+
+    Returns ``(key, blk, perm, bend, ns)``: block m of the row is ``blk[perm[m]]``, its sort key
+    (distance from the leaf in pair cores; 1e300 for singular leaves) ``key[perm[m]]``, it ends
+    at ``bend[m]`` in the row, and the row holds ``ns`` sources.
+    """
+    bptr, bse, bc, bs2 = blocks
+    ns = 0
+    nbk = 0
+    for q in range(ptr[a], ptr[a + 1]):
+        b = src[q]
+        b = -b - 1 if b < 0 else b
+        ns += scount[b]
+        nbk += bptr[b + 1] - bptr[b]
+    amax = 0.0
+    for i in range(tstart[a], tstart[a] + tcount[a]):
+        amax = max(amax, alpha * ts2[i])
+    key = np.empty(nbk)
+    blk = np.empty(nbk, np.int64)
+    m = 0
+    for q in range(ptr[a], ptr[a + 1]):
+        b = src[q]
+        whole_far = b < 0 or kernel_id == SINGULAR
+        b = -b - 1 if b < 0 else b
+        for kb in range(bptr[b], bptr[b + 1]):
+            d = np.sqrt((tcenter[a, 0] - bc[kb, 0]) ** 2 + (tcenter[a, 1] - bc[kb, 1]) ** 2
+                        + (tcenter[a, 2] - bc[kb, 2]) ** 2) - bc[kb, 3]
+            key[m] = 1e300 if whole_far else d / np.sqrt(amax + beta * bs2[kb] + 1e-300)
+            blk[m] = kb
+            m += 1
+    perm = np.argsort(key)
+    bend = np.empty(nbk, np.int64)
+    k = 0
+    for m in range(nbk):
+        kb = blk[perm[m]]
+        k += bse[kb, 1] - bse[kb, 0]
+        bend[m] = k
+    return key, blk, perm, bend, ns
+
+
+@njit(cache=True, inline="always")
+def _n_regularised(xi, yi, zi, ai, beta, kk2, key, blk, perm, bend, bc, bs2):
+    """Length of the row prefix a target sums with the regularised kernel (see ``p2p``)."""
+    for m in range(perm.shape[0] - 1, -1, -1):
+        pm = perm[m]
+        if key[pm] > 1e299:
+            continue
+        kb = blk[pm]
+        d = np.sqrt((xi - bc[kb, 0]) ** 2 + (yi - bc[kb, 1]) ** 2
+                    + (zi - bc[kb, 2]) ** 2) - bc[kb, 3]
+        if not (d > 0.0 and d * d >= kk2 * (ai + beta * bs2[kb])):
+            return bend[m]
+    return 0
+
+
 @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
 def p2p(kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, alpha, beta,
-               tleaves, tstart, tcount, tcenter, sstart, scount, ptr, src, skip_self, ksig,
-               blocks, u, J):
+        tleaves, tstart, tcount, tcenter, sstart, scount, ptr, src, skip_self, ksig,
+        blocks, u, J):
     """Add the near-field velocity ``u`` (M, 3) and gradient ``J`` (M, 9) at the sorted targets.
 
     ``ptr``/``src`` list the source leaves of every target cell (CSR over the target cells);
@@ -392,31 +451,8 @@ def p2p(kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, alpha, b
     nl = tleaves.shape[0]
     for li in prange(nl):  # one target leaf per iteration: no two write the same target
         a = tleaves[li]
-        ns = 0
-        nbk = 0
-        for q in range(ptr[a], ptr[a + 1]):
-            b = src[q]
-            b = -b - 1 if b < 0 else b
-            ns += scount[b]
-            nbk += bptr[b + 1] - bptr[b]
-        amax = 0.0
-        for i in range(tstart[a], tstart[a] + tcount[a]):
-            amax = max(amax, alpha * ts2[i])
-        key = np.empty(nbk)
-        blk = np.empty(nbk, np.int64)
-        m = 0
-        for q in range(ptr[a], ptr[a + 1]):
-            b = src[q]
-            whole_far = b < 0 or kernel_id == SINGULAR
-            b = -b - 1 if b < 0 else b
-            for kb in range(bptr[b], bptr[b + 1]):
-                d = np.sqrt((tcenter[a, 0] - bc[kb, 0]) ** 2 + (tcenter[a, 1] - bc[kb, 1]) ** 2
-                            + (tcenter[a, 2] - bc[kb, 2]) ** 2) - bc[kb, 3]
-                key[m] = 1e300 if whole_far else d / np.sqrt(amax + beta * bs2[kb] + 1e-300)
-                blk[m] = kb
-                m += 1
-        perm = np.argsort(key)
-        bend = np.empty(nbk, np.int64)  # end of sorted block k in the row
+        key, blk, perm, bend, ns = _leaf_row_order(a, kernel_id, alpha, beta, ts2, tstart,
+                                                   tcount, tcenter, scount, ptr, src, blocks)
         rx = np.empty(ns)
         ry = np.empty(ns)
         rz = np.empty(ns)
@@ -427,7 +463,7 @@ def p2p(kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, alpha, b
         ri1 = np.empty(ns)
         ri2 = np.empty(ns)
         k = 0
-        for m in range(nbk):
+        for m in range(perm.shape[0]):
             kb = blk[perm[m]]
             for j in range(bse[kb, 0], bse[kb, 1]):
                 rx[k] = sx[j]
@@ -440,23 +476,12 @@ def p2p(kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, alpha, b
                 ri1[k] = sis1[j]
                 ri2[k] = sis2[j]
                 k += 1
-            bend[m] = k
         for i in range(tstart[a], tstart[a] + tcount[a]):
             xi = tx[i, 0]
             yi = tx[i, 1]
             zi = tx[i, 2]
             ai = alpha * ts2[i]
-            nreg = 0
-            for m in range(nbk - 1, -1, -1):
-                pm = perm[m]
-                if key[pm] > 1e299:
-                    continue
-                kb = blk[pm]
-                d = np.sqrt((xi - bc[kb, 0]) ** 2 + (yi - bc[kb, 1]) ** 2
-                            + (zi - bc[kb, 2]) ** 2) - bc[kb, 3]
-                if not (d > 0.0 and d * d >= kk2 * (ai + beta * bs2[kb])):
-                    nreg = bend[m]
-                    break
+            nreg = _n_regularised(xi, yi, zi, ai, beta, kk2, key, blk, perm, bend, bc, bs2)
             if kernel_id == GAUSSIAN_ERF and alpha == 0.0:
                 r = _row_erf_src(xi, yi, zi, rx, ry, rz, rgx, rgy, rgz, ri1, ri2, 0, nreg,
                                  skip_self)
@@ -472,3 +497,71 @@ def p2p(kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, alpha, b
                 u[i, c] -= INV4PI * (r[c] + s[c])
             for c in range(9):
                 J[i, c] -= INV4PI * (r[3 + c] + s[3 + c])
+
+
+@njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
+def p2p_f32(kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, alpha, beta,
+            tleaves, tstart, tcount, tcenter, sstart, scount, ptr, src, skip_self, ksig,
+            blocks, u, J):
+    """As :func:`p2p` (same arguments and row schedule) with float32 rows, Gaussian-erf and
+    singular kernels only (``vortexhub.core.vpm._single``).
+
+    The scratch row of target leaf A holds the sources' offsets from A's centre in float32
+    (and Γ, 1/σ, 1/σ², σ² in float32), so that a pair distance keeps float32's relative
+    precision however far the cloud is from the origin; the row sums are float32 and are added
+    to the float64 ``u`` and ``J``.
+    """
+    bptr, bse, bc, bs2 = blocks
+    kk2 = ksig * ksig
+    nl = tleaves.shape[0]
+    f32 = np.float32
+    for li in prange(nl):
+        a = tleaves[li]
+        key, blk, perm, bend, ns = _leaf_row_order(a, kernel_id, alpha, beta, ts2, tstart,
+                                                   tcount, tcenter, scount, ptr, src, blocks)
+        cx = tcenter[a, 0]
+        cy = tcenter[a, 1]
+        cz = tcenter[a, 2]
+        rx = np.empty(ns, f32)
+        ry = np.empty(ns, f32)
+        rz = np.empty(ns, f32)
+        rgx = np.empty(ns, f32)
+        rgy = np.empty(ns, f32)
+        rgz = np.empty(ns, f32)
+        r2s = np.empty(ns, f32)
+        ri1 = np.empty(ns, f32)
+        ri2 = np.empty(ns, f32)
+        k = 0
+        for m in range(perm.shape[0]):
+            kb = blk[perm[m]]
+            for j in range(bse[kb, 0], bse[kb, 1]):
+                rx[k] = sx[j] - cx
+                ry[k] = sy[j] - cy
+                rz[k] = sz[j] - cz
+                rgx[k] = sgx[j]
+                rgy[k] = sgy[j]
+                rgz[k] = sgz[j]
+                r2s[k] = ss2[j]
+                ri1[k] = sis1[j]
+                ri2[k] = sis2[j]
+                k += 1
+        pairwise = alpha != 0.0
+        for i in range(tstart[a], tstart[a] + tcount[a]):
+            xi = tx[i, 0]
+            yi = tx[i, 1]
+            zi = tx[i, 2]
+            ai = alpha * ts2[i]
+            nreg = _n_regularised(xi, yi, zi, ai, beta, kk2, key, blk, perm, bend, bc, bs2)
+            xf = f32(xi - cx)
+            yf = f32(yi - cy)
+            zf = f32(zi - cz)
+            if kernel_id == GAUSSIAN_ERF:
+                r = row_erf_f32(xf, yf, zf, f32(ai), f32(beta), rx, ry, rz, rgx, rgy, rgz, r2s,
+                                ri1, ri2, 0, nreg, skip_self, pairwise)
+            else:
+                r = row_singular_f32(xf, yf, zf, rx, ry, rz, rgx, rgy, rgz, 0, 0)
+            s = row_singular_f32(xf, yf, zf, rx, ry, rz, rgx, rgy, rgz, nreg, ns)
+            for c in range(3):
+                u[i, c] -= INV4PI * (np.float64(r[c]) + np.float64(s[c]))
+            for c in range(9):
+                J[i, c] -= INV4PI * (np.float64(r[3 + c]) + np.float64(s[3 + c]))

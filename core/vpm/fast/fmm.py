@@ -23,7 +23,7 @@ from vortexhub.core.vpm import kernels
 from vortexhub.core.vpm.fast._expansion import downward, m2l, upward
 from vortexhub.core.vpm.fast._l2p import l2p_all
 from vortexhub.core.vpm.fast._multiindex import tables
-from vortexhub.core.vpm.fast._nearfield import p2p, source_blocks
+from vortexhub.core.vpm.fast._nearfield import p2p, p2p_f32, source_blocks
 from vortexhub.core.vpm.fast._traverse import dual_traverse, to_csr
 from vortexhub.core.vpm.fast._tree import Octree
 from vortexhub.core.vpm.inputs import checked
@@ -42,6 +42,9 @@ _SETTINGS = (
     (1e-7, 12, 0.3),
 )
 LEAF_SIZE = 64
+# float32 near-field rows add a relative L2 error of ~1e-6 (measured, docs/theory_fast.md):
+# used automatically from this accuracy up, where they cost at most 1 % of the error budget.
+F32_MIN_ACCURACY = 1e-4
 BLOCK_SIZE = 16
 # near-field cutoff: pairs are summed with the regularised kernel up to the distance k_sigma
 # where the kernel's relative deviation from the singular one falls below KSIG_TOL * accuracy
@@ -53,6 +56,26 @@ BLOCK_SIZE = 16
 KSIG_TOL = 10.0
 KSIG_TOL_MAX = 0.1
 KSIG_TOL_ALGEBRAIC = 1.0
+
+
+def near_precision(kernel_id, accuracy, precision="auto"):
+    """``"float32"`` or ``"float64"``: the arithmetic of the near-field rows.
+
+    ``"auto"`` takes float32 for the Gaussian-erf kernel when ``accuracy >= F32_MIN_ACCURACY``,
+    float64 otherwise. The singular kernel has float32 rows too, used only when asked for (its
+    close pairs, 1/r³ unbounded, lose ~1e-5 in float32); ``"float32"`` asked for another kernel
+    is an error.
+    """
+    if precision not in ("auto", "float32", "float64"):
+        raise ValueError(f"precision must be 'auto', 'float32' or 'float64', got {precision!r}")
+    has_f32 = kernel_id in (kernels.GAUSSIAN_ERF, kernels.SINGULAR)
+    if precision == "float32" and not has_f32:
+        raise ValueError("float32 rows exist for the gaussian_erf and singular kernels only, "
+                         f"not for kernel id {kernel_id}")
+    if precision == "auto":
+        auto32 = kernel_id == kernels.GAUSSIAN_ERF and float(accuracy) >= F32_MIN_ACCURACY
+        return "float32" if auto32 else "float64"
+    return precision
 
 
 def fmm_settings(accuracy):
@@ -125,7 +148,7 @@ class _Plan:
 def induced_velocity_gradient_fast(targets_x, src_x, src_gamma, src_sigma, kernel_id,
                                    target_sigma=None, out_u=None, out_J=None, skip_self=True,
                                    accumulate=False, accuracy=1e-4, leaf_size=LEAF_SIZE,
-                                   block_size=BLOCK_SIZE, stats=None):
+                                   block_size=BLOCK_SIZE, precision="auto", stats=None):
     """Velocity and velocity gradient induced by particles at targets (FMM, O(N + M)).
 
     Same contract as ``vortexhub.core.vpm.direct.induced_velocity_gradient``; the result agrees
@@ -157,6 +180,8 @@ def induced_velocity_gradient_fast(targets_x, src_x, src_gamma, src_sigma, kerne
     block_size : int
         Near-field sources are sorted in blocks of this many; the blocks beyond the
         regularisation distance of a target use the (cheaper) singular kernel [1].
+    precision : {"auto", "float32", "float64"}
+        Arithmetic of the near-field rows (:func:`near_precision`; the far field is float64).
     stats : dict or None
         If given, filled with counts of the tree and of the interactions.
 
@@ -165,6 +190,7 @@ def induced_velocity_gradient_fast(targets_x, src_x, src_gamma, src_sigma, kerne
     u : (M, 3) array [m/s]
     J : (M, 3, 3) array [1/s], J[i, a, b] = ∂u_a/∂x_b.
     """
+    near_prec = near_precision(kernel_id, accuracy, precision)
     tx, sx, gam, ssig, tsig, kid, out_u, out_J = checked(
         targets_x, src_x, src_gamma, src_sigma, kernel_id, target_sigma, out_u, out_J, True)
     m, n = tx.shape[0], sx.shape[0]
@@ -215,7 +241,8 @@ def induced_velocity_gradient_fast(targets_x, src_x, src_gamma, src_sigma, kerne
             np.ascontiguousarray(s.x[:, 2]), np.ascontiguousarray(gs[:, 0]),
             np.ascontiguousarray(gs[:, 1]), np.ascontiguousarray(gs[:, 2]), s.sigma * s.sigma,
             1.0 / s.sigma, 1.0 / (s.sigma * s.sigma))
-    p2p(kid, t.x, ts2, *cols, alpha, beta, t.leaves, t.start, t.count, t.center, s.start,
+    (p2p_f32 if near_prec == "float32" else p2p)(
+        kid, t.x, ts2, *cols, alpha, beta, t.leaves, t.start, t.count, t.center, s.start,
         s.count, plan.near_ptr, plan.near_src, bool(skip_self), plan.ksig, blocks, u_s, j_s)
     lap("p2p")
     out_u[t.order] += u_s
@@ -223,7 +250,7 @@ def induced_velocity_gradient_fast(targets_x, src_x, src_gamma, src_sigma, kerne
     if stats is not None:
         stats.update(p=plan.p, theta=plan.theta, k_sigma=plan.ksig, n_src_cells=s.n_cells,
                      n_tgt_cells=t.n_cells, n_far=plan.n_far, n_near_pairs=plan.n_near_pairs,
-                     n_near_singular=plan.n_near_singular)
+                     n_near_singular=plan.n_near_singular, near_precision=near_prec)
     return out_u, out_J
 
 

@@ -1,0 +1,246 @@
+"""float32 pair kernels: the Gaussian-erf and singular (q, h) in single precision, vectorisable.
+
+Used by the float32 rows of the direct sum (``vortexhub.core.vpm.direct``) and of the FMM near
+field (``vortexhub.core.vpm.fast._nearfield``). Every constant is a ``np.float32`` (a float64
+literal would promote the whole chain to double and cost the 8-wide vectors); the code is
+straight-line with selects, so that LLVM vectorises the loops that inline it (checked in
+``tests/unit/test_vpm_single.py`` on the assembly: packed single ``ps`` ymm FMAs).
+
+Radial functions as in ``vortexhub.core.vpm.kernels`` (ρ = r/σ): q = G(ρ)/σ³, h = H(ρ)/σ⁵ with
+G = g/ρ³, H = G'/ρ, g = erf(ρ/√2) - √(2/π) ρ exp(-ρ²/2):
+
+- ρ² < 2: G and H from Chebyshev fits in ρ² (degree 8) of their Taylor series (no
+  cancellation, which in H's closed form costs 4e-6 at ρ² = 1);
+- ρ² ≥ 2: g = 1 - exp(-ρ²/2) (erfcx(ρ/√2) + √(2/π) ρ), erfcx from a degree-8 Chebyshev fit in
+  t = 1/(1 + ρ/(2√2)) on ρ ∈ [√2, 6.5] (one division gives both 1/ρ and t), exp from 2ⁿ times a
+  degree-6 fit on [-ln2/2, ln2/2] with 2ⁿ built from its bits; beyond ρ = 6.5 the exponential is
+  set to zero (its terms are < 1e-7 of g and of H).
+
+Fits are made at import against float64 references (``math.erfc``, the Taylor series); their
+relative errors, checked by the tests, are below 3e-7, i.e. a few float32 ulps.
+"""
+
+from math import erfc, exp, factorial, log, pi, sqrt
+
+import numpy as np
+from llvmlite import ir
+from numba import njit, types
+from numba.extending import intrinsic
+
+F32 = np.float32
+RHO_EXP_MAX = 6.5
+RHO2_SERIES_MAX = 2.0
+
+
+@intrinsic
+def _pow2_f32(typingctx, nf):
+    """2**n for an integral float32 ``n`` in [-126, 127] built from its bits (vectorisable)."""
+    sig = types.float32(types.float32)
+
+    def codegen(context, builder, signature, args):
+        (x,) = args
+        n32 = builder.fptosi(x, ir.IntType(32))
+        biased = builder.add(n32, ir.Constant(ir.IntType(32), 127))
+        bits = builder.shl(biased, ir.Constant(ir.IntType(32), 23))
+        return builder.bitcast(bits, ir.FloatType())
+
+    return sig, codegen
+
+
+def _cheb_monomial(fun, a, b, deg, n=4000):
+    """Monomial coefficients (low first) in u = (x - mid)/half of a Chebyshev fit on [a, b]."""
+    x = np.linspace(a, b, n)
+    mid, half = 0.5 * (a + b), 0.5 * (b - a)
+    u = (x - mid) / half
+    coef = np.polynomial.chebyshev.chebfit(u, [fun(v) for v in x], deg)
+    return np.polynomial.chebyshev.cheb2poly(coef), mid, half
+
+
+def _taylor_g3(r2):
+    """G = g/ρ³ from its Taylor series in ρ² (float64 reference for the fit)."""
+    return sum(sqrt(2 / pi) * (-0.5) ** k / (factorial(k) * (2 * k + 3)) * r2 ** k
+               for k in range(20))
+
+
+def _taylor_h(r2):
+    """H = G'/ρ from its Taylor series in ρ² (float64 reference for the fit)."""
+    return sum(sqrt(2 / pi) * (-0.5) ** k * 2 * k / (factorial(k) * (2 * k + 3)) * r2 ** (k - 1)
+               for k in range(1, 21))
+
+
+_EXP_C, _, _EXP_HALF = _cheb_monomial(exp, -0.5 * log(2.0), 0.5 * log(2.0), 6)
+_G3_C, _G3_MID, _G3_HALF = _cheb_monomial(_taylor_g3, 0.0, RHO2_SERIES_MAX, 8)
+_H_C, _, _ = _cheb_monomial(_taylor_h, 0.0, RHO2_SERIES_MAX, 8)
+_T_LO = 1.0 / (1.0 + RHO_EXP_MAX / (2.0 * sqrt(2.0)))
+_T_HI = 1.0 / (1.0 + sqrt(RHO2_SERIES_MAX) / (2.0 * sqrt(2.0)))
+_ERFCX_C, _T_MID, _T_HALF = _cheb_monomial(
+    lambda t: erfc(2.0 * (1.0 / t - 1.0)) * exp(4.0 * (1.0 / t - 1.0) ** 2), _T_LO, _T_HI, 8)
+
+E0, E1, E2, E3, E4, E5, E6 = (F32(c) for c in _EXP_C)
+G0, G1, G2, G3, G4, G5, G6, G7, G8 = (F32(c) for c in _G3_C)
+H0, H1, H2, H3, H4, H5, H6, H7, H8 = (F32(c) for c in _H_C)
+X0, X1, X2, X3, X4, X5, X6, X7, X8 = (F32(c) for c in _ERFCX_C)
+INV_EXP_HALF = F32(1.0 / _EXP_HALF)
+LOG2E = F32(1.0 / log(2.0))
+LN2 = F32(log(2.0))
+T_MID = F32(_T_MID)
+INV_T_HALF = F32(1.0 / _T_HALF)
+G_MID = F32(_G3_MID)
+INV_G_HALF = F32(1.0 / _G3_HALF)
+SQ2PI = F32(sqrt(2.0 / pi))
+HALF = F32(0.5)
+ONE = F32(1.0)
+ZERO = F32(0.0)
+THREE = F32(3.0)
+MINUS_THREE = F32(-3.0)
+RHO2_EXP_MAX = F32(RHO_EXP_MAX ** 2)
+INV_2SQRT2 = F32(1.0 / (2.0 * sqrt(2.0)))
+TINY = F32(1e-30)
+RHO2_SMALL = F32(RHO2_SERIES_MAX)
+
+
+@njit(cache=True, inline="always", fastmath=True, error_model="numpy")
+def exp_f32(x):
+    """exp(x) in float32 for x in [-87, 0] (relative error < 2e-7 on [-30, 0], where the kernel
+    uses it, and < 4e-7 down to -87, from the float32 rounding of x - n ln2)."""
+    n = np.floor(x * LOG2E + HALF)
+    r = (x - n * LN2) * INV_EXP_HALF
+    p = E6
+    p = p * r + E5
+    p = p * r + E4
+    p = p * r + E3
+    p = p * r + E2
+    p = p * r + E1
+    p = p * r + E0
+    return p * _pow2_f32(n)
+
+
+@njit(cache=True, inline="always", fastmath=True, error_model="numpy")
+def erf_gh_f32(rho2):
+    """(G, H) of the Gaussian-erf kernel at ρ² (float32, branch-free); see the module doc."""
+    rho = np.sqrt(rho2)
+    bq = ONE + rho * INV_2SQRT2
+    q = ONE / (rho * bq + TINY)
+    inv_rho = q * bq
+    t = (q * rho - T_MID) * INV_T_HALF
+    rr = min(rho2, RHO2_EXP_MAX)
+    e = exp_f32(-HALF * rr)
+    e = e if rho2 < RHO2_EXP_MAX else ZERO
+    p = X8
+    p = p * t + X7
+    p = p * t + X6
+    p = p * t + X5
+    p = p * t + X4
+    p = p * t + X3
+    p = p * t + X2
+    p = p * t + X1
+    p = p * t + X0
+    g = ONE - e * (p + SQ2PI * rho)
+    ir2 = inv_rho * inv_rho
+    ir3 = ir2 * inv_rho
+    g3_big = g * ir3
+    h_big = (SQ2PI * rho2 * rho * e - THREE * g) * ir3 * ir2
+    s = (rho2 - G_MID) * INV_G_HALF
+    g3 = G8
+    g3 = g3 * s + G7
+    g3 = g3 * s + G6
+    g3 = g3 * s + G5
+    g3 = g3 * s + G4
+    g3 = g3 * s + G3
+    g3 = g3 * s + G2
+    g3 = g3 * s + G1
+    g3 = g3 * s + G0
+    hs = H8
+    hs = hs * s + H7
+    hs = hs * s + H6
+    hs = hs * s + H5
+    hs = hs * s + H4
+    hs = hs * s + H3
+    hs = hs * s + H2
+    hs = hs * s + H1
+    hs = hs * s + H0
+    small = rho2 < RHO2_SMALL
+    return (g3 if small else g3_big), (hs if small else h_big)
+
+
+@njit(cache=True, inline="always", fastmath=True, error_model="numpy")
+def singular_qh_f32(r2):
+    """(q, h) = (1/r³, -3/r⁵) in float32; (0, 0) at r = 0."""
+    ok = r2 > ZERO
+    ir2 = ONE / (r2 if ok else ONE)
+    q = np.sqrt(ir2) * ir2
+    q = q if ok else ZERO
+    return q, MINUS_THREE * q * ir2
+
+
+# --- rows: sums over sources j0..j1 of one target, float32 throughout. Positions are offsets
+# from a nearby centre (the target's block or leaf), so that float32 keeps ~1e-7 of the pair
+# distance; the 12 sums are those of ``vortexhub.core.vpm.kernels`` (u: q d x Γ; ∇u:
+# h (d x Γ) d^T + q [Γ]x), returned unscaled (the caller multiplies by -1/4π in float64).
+
+
+@njit(cache=True, inline="always", fastmath=True, error_model="numpy")
+def _terms(q, h, dx, dy, dz, gx, gy, gz):
+    cx = dy * gz - dz * gy
+    cy = dz * gx - dx * gz
+    cz = dx * gy - dy * gx
+    hx = h * cx
+    hy = h * cy
+    hz = h * cz
+    return (q * cx, q * cy, q * cz, hx * dx, hx * dy + q * gz, hx * dz - q * gy,
+            hy * dx - q * gz, hy * dy, hy * dz + q * gx, hz * dx + q * gy, hz * dy - q * gx,
+            hz * dz)
+
+
+@njit(cache=True, fastmath=True, error_model="numpy")
+def row_erf_f32(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, j0, j1, skip,
+                pairwise):
+    """Gaussian-erf row. Core of a pair: 1/σ = ri1[j], 1/σ² = ri2[j] (source rule) or, when
+    ``pairwise``, σ² = ai + beta rs2[j]. ``skip``: zero-distance pairs give nothing."""
+    a = (ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO)
+    if pairwise:
+        for j in range(j0, j1):
+            dx = xi - rx[j]
+            dy = yi - ry[j]
+            dz = zi - rz[j]
+            r2 = dx * dx + dy * dy + dz * dz
+            is2 = ONE / (ai + beta * rs2[j])
+            gg, hh = erf_gh_f32(r2 * is2)
+            is3 = is2 * np.sqrt(is2)
+            q = gg * is3
+            q = ZERO if (skip and r2 == ZERO) else q
+            t = _terms(q, hh * is3 * is2, dx, dy, dz, rgx[j], rgy[j], rgz[j])
+            a = (a[0] + t[0], a[1] + t[1], a[2] + t[2], a[3] + t[3], a[4] + t[4], a[5] + t[5],
+                 a[6] + t[6], a[7] + t[7], a[8] + t[8], a[9] + t[9], a[10] + t[10],
+                 a[11] + t[11])
+    else:
+        for j in range(j0, j1):
+            dx = xi - rx[j]
+            dy = yi - ry[j]
+            dz = zi - rz[j]
+            r2 = dx * dx + dy * dy + dz * dz
+            is2 = ri2[j]
+            gg, hh = erf_gh_f32(r2 * is2)
+            is3 = is2 * ri1[j]
+            q = gg * is3
+            q = ZERO if (skip and r2 == ZERO) else q
+            t = _terms(q, hh * is3 * is2, dx, dy, dz, rgx[j], rgy[j], rgz[j])
+            a = (a[0] + t[0], a[1] + t[1], a[2] + t[2], a[3] + t[3], a[4] + t[4], a[5] + t[5],
+                 a[6] + t[6], a[7] + t[7], a[8] + t[8], a[9] + t[9], a[10] + t[10],
+                 a[11] + t[11])
+    return a
+
+
+@njit(cache=True, fastmath=True, error_model="numpy")
+def row_singular_f32(xi, yi, zi, rx, ry, rz, rgx, rgy, rgz, j0, j1):
+    """Singular-kernel row (zero-distance pairs give nothing)."""
+    a = (ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO)
+    for j in range(j0, j1):
+        dx = xi - rx[j]
+        dy = yi - ry[j]
+        dz = zi - rz[j]
+        q, h = singular_qh_f32(dx * dx + dy * dy + dz * dz)
+        t = _terms(q, h, dx, dy, dz, rgx[j], rgy[j], rgz[j])
+        a = (a[0] + t[0], a[1] + t[1], a[2] + t[2], a[3] + t[3], a[4] + t[4], a[5] + t[5],
+             a[6] + t[6], a[7] + t[7], a[8] + t[8], a[9] + t[9], a[10] + t[10], a[11] + t[11])
+    return a
