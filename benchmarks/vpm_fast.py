@@ -174,7 +174,8 @@ def main():
                 + f"; CPU time fast {r['cpu_fast']:.2f} s, "
                 f"ref {r.get('cpu_ref', float('nan')):.2f} s"
                 + f"; near pairs/particle {st['n_near_pairs'] / n:.0f}, "
-                f"M2L/particle {st['n_far'] / n:.2f}, cells {st['n_src_cells']}", flush=True)
+                f"M2L/particle {st['n_far'] / n:.2f}, cells {st['n_src_cells']}, "
+                f"near field {st['near_precision']}", flush=True)
         if len(rows) > 1:
             cpp = [r["t_fast"] / r["n"] for r in rows if r["n"] >= 100000]
             if len(cpp) > 1:

@@ -71,10 +71,12 @@ def test_float32_row_is_vectorised():
     # float64; docs/theory_fast.md)
     if "+avx2" not in binding.get_host_cpu_features().flatten():
         pytest.skip("host has no AVX2")
+    # a fresh, uncached compile: a function loaded from numba's disk cache has no assembly text
+    row = njit(fastmath=True, error_model="numpy")(_single.row_erf_f32.py_func)
     x = np.zeros(64, F32)
-    _single.row_erf_f32(F32(0), F32(0), F32(0), F32(0), F32(0.5), x, x, x, x, x, x, x + 1,
-                        x + 1, x + 1, 0, 64, True, False)
-    asm = "\n".join(_single.row_erf_f32.inspect_asm().values())
+    row(F32(0), F32(0), F32(0), F32(0), F32(0.5), x, x, x, x, x, x, x + 1, x + 1, x + 1, 0, 64,
+        True, False)
+    asm = "\n".join(row.inspect_asm().values())
     packed = [ln for ln in asm.splitlines() if "vfmadd" in ln and "ps" in ln and "ymm" in ln]
     assert len(packed) > 20
 

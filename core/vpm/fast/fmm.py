@@ -41,7 +41,9 @@ _SETTINGS = (
     (1e-6, 11, 0.35),
     (1e-7, 12, 0.3),
 )
-LEAF_SIZE = 64
+# leaf size: 96 measured fastest at 1M (13.8 s vs 14.4 s at 64 and 15.5 s at 128) and as fast as
+# 64 at 100k and 300k with the float32 near field (wake cloud, accuracy 1e-3, 2026-12-13)
+LEAF_SIZE = 96
 # float32 near-field rows add a relative L2 error of ~1e-6 (measured, docs/theory_fast.md):
 # used automatically from this accuracy up, where they cost at most 1 % of the error budget.
 F32_MIN_ACCURACY = 1e-4
