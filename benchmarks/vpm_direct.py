@@ -6,9 +6,10 @@ For each N (targets = sources = N random particles in a unit cube, σ = 0.02 m) 
 u + ∇u and u only in float64, and u + ∇u in float32 (``precision="float32"``, Gaussian-erf and
 singular kernels; its relative L2 error against float64 is printed), both cores, and prints
 pairs/s from the wall time and from the process CPU time (×2 cores: the figure an idle machine
-would show; on a shared machine the wall-time figure is contended). If ``vortexhub.core.vpm.fast`` is importable it also times
-the fast evaluator at accuracy 1e-4 on the same particles and prints its relative L2 error
-against the direct sum on 500 sampled targets.
+would show; on a shared machine the wall-time figure is contended). If
+``vortexhub.core.vpm.fast`` is importable it also times the fast evaluator at accuracy 1e-4
+on the same particles and prints its relative L2 error against the direct sum on 500 sampled
+targets.
 
 Flop count per pair, counted from the code of ``direct._make_uj``/``_make_u`` and
 ``kernels.pair_qh``/``pair_q`` (add, mul, compare/select = 1, FMA = 2, sqrt and division = 1):
