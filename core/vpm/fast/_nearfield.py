@@ -423,6 +423,117 @@ def _n_regularised(xi, yi, zi, ai, beta, kk2, key, blk, perm, bend, bc, bs2):
     return 0
 
 
+@njit(cache=True, fastmath=True, error_model="numpy")
+def _p2p_leaf(a, kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, alpha, beta,
+              tstart, tcount, tcenter, scount, ptr, src, skip_self, ksig, blocks, u, J):
+    """Near field of the targets of leaf ``a`` (float64 rows); see :func:`p2p`."""
+    bptr, bse, bc, bs2 = blocks
+    kk2 = ksig * ksig
+    key, blk, perm, bend, ns = _leaf_row_order(a, kernel_id, alpha, beta, ts2, tstart,
+                                               tcount, tcenter, scount, ptr, src, blocks)
+    rx = np.empty(ns)
+    ry = np.empty(ns)
+    rz = np.empty(ns)
+    rgx = np.empty(ns)
+    rgy = np.empty(ns)
+    rgz = np.empty(ns)
+    r2s = np.empty(ns)
+    ri1 = np.empty(ns)
+    ri2 = np.empty(ns)
+    k = 0
+    for m in range(perm.shape[0]):
+        kb = blk[perm[m]]
+        for j in range(bse[kb, 0], bse[kb, 1]):
+            rx[k] = sx[j]
+            ry[k] = sy[j]
+            rz[k] = sz[j]
+            rgx[k] = sgx[j]
+            rgy[k] = sgy[j]
+            rgz[k] = sgz[j]
+            r2s[k] = ss2[j]
+            ri1[k] = sis1[j]
+            ri2[k] = sis2[j]
+            k += 1
+    for i in range(tstart[a], tstart[a] + tcount[a]):
+        xi = tx[i, 0]
+        yi = tx[i, 1]
+        zi = tx[i, 2]
+        ai = alpha * ts2[i]
+        nreg = _n_regularised(xi, yi, zi, ai, beta, kk2, key, blk, perm, bend, bc, bs2)
+        if kernel_id == GAUSSIAN_ERF and alpha == 0.0:
+            r = _row_erf_src(xi, yi, zi, rx, ry, rz, rgx, rgy, rgz, ri1, ri2, 0, nreg,
+                             skip_self)
+        elif kernel_id == GAUSSIAN_ERF:
+            r = _row_erf(xi, yi, zi, ai, rx, ry, rz, rgx, rgy, rgz, r2s, beta, 0, nreg,
+                         skip_self, kernel_id)
+        else:
+            r = _row_generic(xi, yi, zi, ai, rx, ry, rz, rgx, rgy, rgz, r2s, beta, 0, nreg,
+                             skip_self, kernel_id)
+        s = _row_singular(xi, yi, zi, ai, rx, ry, rz, rgx, rgy, rgz, r2s, beta, nreg, ns,
+                          True, kernel_id)
+        for c in range(3):
+            u[i, c] -= INV4PI * (r[c] + s[c])
+        for c in range(9):
+            J[i, c] -= INV4PI * (r[3 + c] + s[3 + c])
+
+
+@njit(cache=True, fastmath=True, error_model="numpy")
+def _p2p_leaf_f32(a, kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, alpha, beta,
+                  tstart, tcount, tcenter, scount, ptr, src, skip_self, ksig, blocks, u, J):
+    """Near field of the targets of leaf ``a`` (float32 rows); see :func:`p2p_f32`."""
+    bptr, bse, bc, bs2 = blocks
+    kk2 = ksig * ksig
+    f32 = np.float32
+    key, blk, perm, bend, ns = _leaf_row_order(a, kernel_id, alpha, beta, ts2, tstart,
+                                               tcount, tcenter, scount, ptr, src, blocks)
+    cx = tcenter[a, 0]
+    cy = tcenter[a, 1]
+    cz = tcenter[a, 2]
+    rx = np.empty(ns, f32)
+    ry = np.empty(ns, f32)
+    rz = np.empty(ns, f32)
+    rgx = np.empty(ns, f32)
+    rgy = np.empty(ns, f32)
+    rgz = np.empty(ns, f32)
+    r2s = np.empty(ns, f32)
+    ri1 = np.empty(ns, f32)
+    ri2 = np.empty(ns, f32)
+    k = 0
+    for m in range(perm.shape[0]):
+        kb = blk[perm[m]]
+        for j in range(bse[kb, 0], bse[kb, 1]):
+            rx[k] = sx[j] - cx
+            ry[k] = sy[j] - cy
+            rz[k] = sz[j] - cz
+            rgx[k] = sgx[j]
+            rgy[k] = sgy[j]
+            rgz[k] = sgz[j]
+            r2s[k] = ss2[j]
+            ri1[k] = sis1[j]
+            ri2[k] = sis2[j]
+            k += 1
+    pairwise = alpha != 0.0
+    for i in range(tstart[a], tstart[a] + tcount[a]):
+        xi = tx[i, 0]
+        yi = tx[i, 1]
+        zi = tx[i, 2]
+        ai = alpha * ts2[i]
+        nreg = _n_regularised(xi, yi, zi, ai, beta, kk2, key, blk, perm, bend, bc, bs2)
+        xf = f32(xi - cx)
+        yf = f32(yi - cy)
+        zf = f32(zi - cz)
+        if kernel_id == GAUSSIAN_ERF:
+            r = row_erf_f32(xf, yf, zf, f32(ai), f32(beta), rx, ry, rz, rgx, rgy, rgz, r2s,
+                            ri1, ri2, 0, nreg, skip_self, pairwise)
+        else:
+            r = row_singular_f32(xf, yf, zf, rx, ry, rz, rgx, rgy, rgz, 0, 0)
+        s = row_singular_f32(xf, yf, zf, rx, ry, rz, rgx, rgy, rgz, nreg, ns)
+        for c in range(3):
+            u[i, c] -= INV4PI * (np.float64(r[c]) + np.float64(s[c]))
+        for c in range(9):
+            J[i, c] -= INV4PI * (np.float64(r[3 + c]) + np.float64(s[3 + c]))
+
+
 @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
 def p2p(kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, alpha, beta,
         tleaves, tstart, tcount, tcenter, sstart, scount, ptr, src, skip_self, ksig,
@@ -446,57 +557,13 @@ def p2p(kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, alpha, b
     remainders and the 12 horizontal reductions. Leaves marked singular by the traversal
     (``-b - 1``) go to the end of the row.
     """
-    bptr, bse, bc, bs2 = blocks
-    kk2 = ksig * ksig
     nl = tleaves.shape[0]
-    for li in prange(nl):  # one target leaf per iteration: no two write the same target
-        a = tleaves[li]
-        key, blk, perm, bend, ns = _leaf_row_order(a, kernel_id, alpha, beta, ts2, tstart,
-                                                   tcount, tcenter, scount, ptr, src, blocks)
-        rx = np.empty(ns)
-        ry = np.empty(ns)
-        rz = np.empty(ns)
-        rgx = np.empty(ns)
-        rgy = np.empty(ns)
-        rgz = np.empty(ns)
-        r2s = np.empty(ns)
-        ri1 = np.empty(ns)
-        ri2 = np.empty(ns)
-        k = 0
-        for m in range(perm.shape[0]):
-            kb = blk[perm[m]]
-            for j in range(bse[kb, 0], bse[kb, 1]):
-                rx[k] = sx[j]
-                ry[k] = sy[j]
-                rz[k] = sz[j]
-                rgx[k] = sgx[j]
-                rgy[k] = sgy[j]
-                rgz[k] = sgz[j]
-                r2s[k] = ss2[j]
-                ri1[k] = sis1[j]
-                ri2[k] = sis2[j]
-                k += 1
-        for i in range(tstart[a], tstart[a] + tcount[a]):
-            xi = tx[i, 0]
-            yi = tx[i, 1]
-            zi = tx[i, 2]
-            ai = alpha * ts2[i]
-            nreg = _n_regularised(xi, yi, zi, ai, beta, kk2, key, blk, perm, bend, bc, bs2)
-            if kernel_id == GAUSSIAN_ERF and alpha == 0.0:
-                r = _row_erf_src(xi, yi, zi, rx, ry, rz, rgx, rgy, rgz, ri1, ri2, 0, nreg,
-                                 skip_self)
-            elif kernel_id == GAUSSIAN_ERF:
-                r = _row_erf(xi, yi, zi, ai, rx, ry, rz, rgx, rgy, rgz, r2s, beta, 0, nreg,
-                             skip_self, kernel_id)
-            else:
-                r = _row_generic(xi, yi, zi, ai, rx, ry, rz, rgx, rgy, rgz, r2s, beta, 0, nreg,
-                                 skip_self, kernel_id)
-            s = _row_singular(xi, yi, zi, ai, rx, ry, rz, rgx, rgy, rgz, r2s, beta, nreg, ns,
-                              True, kernel_id)
-            for c in range(3):
-                u[i, c] -= INV4PI * (r[c] + s[c])
-            for c in range(9):
-                J[i, c] -= INV4PI * (r[3 + c] + s[3 + c])
+    nchunk = min(nl, 256)
+    for ch in prange(nchunk):  # strided chunks balance the threads; one leaf per target set
+        for li in range(ch, nl, nchunk):
+            _p2p_leaf(tleaves[li], kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1,
+                      sis2, alpha, beta, tstart, tcount, tcenter, scount, ptr, src, skip_self,
+                      ksig, blocks, u, J)
 
 
 @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
@@ -511,57 +578,10 @@ def p2p_f32(kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, alph
     precision however far the cloud is from the origin; the row sums are float32 and are added
     to the float64 ``u`` and ``J``.
     """
-    bptr, bse, bc, bs2 = blocks
-    kk2 = ksig * ksig
     nl = tleaves.shape[0]
-    f32 = np.float32
-    for li in prange(nl):
-        a = tleaves[li]
-        key, blk, perm, bend, ns = _leaf_row_order(a, kernel_id, alpha, beta, ts2, tstart,
-                                                   tcount, tcenter, scount, ptr, src, blocks)
-        cx = tcenter[a, 0]
-        cy = tcenter[a, 1]
-        cz = tcenter[a, 2]
-        rx = np.empty(ns, f32)
-        ry = np.empty(ns, f32)
-        rz = np.empty(ns, f32)
-        rgx = np.empty(ns, f32)
-        rgy = np.empty(ns, f32)
-        rgz = np.empty(ns, f32)
-        r2s = np.empty(ns, f32)
-        ri1 = np.empty(ns, f32)
-        ri2 = np.empty(ns, f32)
-        k = 0
-        for m in range(perm.shape[0]):
-            kb = blk[perm[m]]
-            for j in range(bse[kb, 0], bse[kb, 1]):
-                rx[k] = sx[j] - cx
-                ry[k] = sy[j] - cy
-                rz[k] = sz[j] - cz
-                rgx[k] = sgx[j]
-                rgy[k] = sgy[j]
-                rgz[k] = sgz[j]
-                r2s[k] = ss2[j]
-                ri1[k] = sis1[j]
-                ri2[k] = sis2[j]
-                k += 1
-        pairwise = alpha != 0.0
-        for i in range(tstart[a], tstart[a] + tcount[a]):
-            xi = tx[i, 0]
-            yi = tx[i, 1]
-            zi = tx[i, 2]
-            ai = alpha * ts2[i]
-            nreg = _n_regularised(xi, yi, zi, ai, beta, kk2, key, blk, perm, bend, bc, bs2)
-            xf = f32(xi - cx)
-            yf = f32(yi - cy)
-            zf = f32(zi - cz)
-            if kernel_id == GAUSSIAN_ERF:
-                r = row_erf_f32(xf, yf, zf, f32(ai), f32(beta), rx, ry, rz, rgx, rgy, rgz, r2s,
-                                ri1, ri2, 0, nreg, skip_self, pairwise)
-            else:
-                r = row_singular_f32(xf, yf, zf, rx, ry, rz, rgx, rgy, rgz, 0, 0)
-            s = row_singular_f32(xf, yf, zf, rx, ry, rz, rgx, rgy, rgz, nreg, ns)
-            for c in range(3):
-                u[i, c] -= INV4PI * (np.float64(r[c]) + np.float64(s[c]))
-            for c in range(9):
-                J[i, c] -= INV4PI * (np.float64(r[3 + c]) + np.float64(s[3 + c]))
+    nchunk = min(nl, 256)
+    for ch in prange(nchunk):
+        for li in range(ch, nl, nchunk):
+            _p2p_leaf_f32(tleaves[li], kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1,
+                          sis2, alpha, beta, tstart, tcount, tcenter, scount, ptr, src,
+                          skip_self, ksig, blocks, u, J)
