@@ -28,6 +28,8 @@ from numba import njit, types
 from numba.extending import intrinsic
 
 F32 = np.float32
+# regularised float32 rows need σ >= this [m]: h ~ 1/σ⁵ is 1e30 at 1e-6 m (float32 max 3.4e38)
+F32_MIN_SIGMA = 1e-6
 RHO_EXP_MAX = 6.5
 RHO2_SERIES_MAX = 2.0
 
@@ -167,9 +169,9 @@ def erf_gh_f32(rho2):
 def singular_qh_f32(r2):
     """(q, h) = (1/r³, -3/r⁵) in float32; (0, 0) at r = 0."""
     ok = r2 > ZERO
-    ir2 = ONE / (r2 if ok else ONE)
-    q = np.sqrt(ir2) * ir2
-    q = q if ok else ZERO
+    ir = ONE / np.sqrt(r2 if ok else ONE)  # vrsqrtps + a Newton step under fastmath
+    ir2 = ir * ir
+    q = ir2 * ir if ok else ZERO
     return q, MINUS_THREE * q * ir2
 
 
@@ -196,10 +198,18 @@ def _terms(q, h, dx, dy, dz, gx, gy, gz):
 def row_erf_f32(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, j0, j1, skip,
                 pairwise):
     """Gaussian-erf row. Core of a pair: 1/σ = ri1[j], 1/σ² = ri2[j] (source rule) or, when
-    ``pairwise``, σ² = ai + beta rs2[j]. ``skip``: zero-distance pairs give nothing."""
+    ``pairwise``, σ² = ai + beta rs2[j]. ``skip``: zero-distance pairs give nothing.
+
+    The arrays are sliced to ``j0:j1`` and the loop runs from 0: with a loop index that LLVM
+    cannot prove non-negative, numba's negative-index wraparound turns every load into a
+    scalar gather (measured 2x slower).
+    """
     a = (ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO)
+    rx, ry, rz, rgx, rgy, rgz = rx[j0:j1], ry[j0:j1], rz[j0:j1], rgx[j0:j1], rgy[j0:j1], rgz[j0:j1]
+    rs2, ri1, ri2 = rs2[j0:j1], ri1[j0:j1], ri2[j0:j1]
+    n = rx.shape[0]
     if pairwise:
-        for j in range(j0, j1):
+        for j in range(n):
             dx = xi - rx[j]
             dy = yi - ry[j]
             dz = zi - rz[j]
@@ -214,7 +224,7 @@ def row_erf_f32(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, 
                  a[6] + t[6], a[7] + t[7], a[8] + t[8], a[9] + t[9], a[10] + t[10],
                  a[11] + t[11])
     else:
-        for j in range(j0, j1):
+        for j in range(n):
             dx = xi - rx[j]
             dy = yi - ry[j]
             dz = zi - rz[j]
@@ -233,9 +243,10 @@ def row_erf_f32(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
 def row_singular_f32(xi, yi, zi, rx, ry, rz, rgx, rgy, rgz, j0, j1):
-    """Singular-kernel row (zero-distance pairs give nothing)."""
+    """Singular-kernel row (zero-distance pairs give nothing); sliced as ``row_erf_f32``."""
     a = (ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO)
-    for j in range(j0, j1):
+    rx, ry, rz, rgx, rgy, rgz = rx[j0:j1], ry[j0:j1], rz[j0:j1], rgx[j0:j1], rgy[j0:j1], rgz[j0:j1]
+    for j in range(rx.shape[0]):
         dx = xi - rx[j]
         dy = yi - ry[j]
         dz = zi - rz[j]

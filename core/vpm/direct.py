@@ -37,7 +37,7 @@ block of 128 Morton-ordered targets; 0.28 G pairs/s for gaussian_erf u + ∇u (4
 import numpy as np
 from numba import njit, prange
 
-from vortexhub.core.vpm._single import row_erf_f32, row_singular_f32
+from vortexhub.core.vpm._single import F32_MIN_SIGMA, row_erf_f32, row_singular_f32
 from vortexhub.core.vpm.fast._tree import morton_keys
 from vortexhub.core.vpm.inputs import checked
 from vortexhub.core.vpm.kernels import _INV_4PI, GAUSSIAN_ERF, SINGULAR, pair_q, pair_qh
@@ -239,10 +239,15 @@ def _uj_f32(order, tx, tsig2, sx, gx, gy, gz, s2, i1, i2, erf, pairwise, skip, a
                     out_J[i, a, q] += c * np.float64(r[3 + 3 * a + q])
 
 
-def _f32_sources(src_x, src_gamma, src_sigma, kid):
+def _f32_sources(src_x, src_gamma, src_sigma, kid, target_sigma):
     if kid not in F32_KERNELS:
         raise ValueError("precision 'float32' exists for the gaussian_erf and singular kernels "
                          f"only (kernel id {kid} asked for); use precision 'float64'")
+    smin = min(src_sigma.min(initial=np.inf),
+               np.inf if target_sigma is None else target_sigma.min(initial=np.inf))
+    if kid != SINGULAR and smin < F32_MIN_SIGMA:
+        raise ValueError(f"precision 'float32' needs core sizes >= {F32_MIN_SIGMA:g} m (1/σ⁵ "
+                         f"overflows float32 below), got min sigma {smin:g} m")
     g = np.ascontiguousarray(src_gamma, dtype=np.float32)
     s2 = src_sigma * src_sigma
     return (g[:, 0].copy(), g[:, 1].copy(), g[:, 2].copy(), s2.astype(np.float32),
@@ -302,7 +307,7 @@ def induced_velocity_gradient(targets_x, src_x, src_gamma, src_sigma, kernel_id,
     if precision == "float32":
         tx, sx, gam, sig, tsig, kid, out_u, out_J = checked(
             targets_x, src_x, src_gamma, src_sigma, kernel_id, target_sigma, out_u, out_J, True)
-        cols = _f32_sources(sx, gam, sig, kid)
+        cols = _f32_sources(sx, gam, sig, kid, tsig)
         order = np.argsort(morton_keys(tx), kind="stable") if len(tx) else np.zeros(0, np.int64)
         ts2 = np.zeros(len(tx)) if tsig is None else tsig * tsig
         _uj_f32(order, tx, ts2, sx, *cols, kid == GAUSSIAN_ERF, tsig is not None,

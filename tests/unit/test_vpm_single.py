@@ -136,7 +136,14 @@ def test_float32_is_only_for_erf_and_singular():
         induced_velocity_gradient_fast(x, x, g, s, WINCKELMANS, precision="float32")
     with pytest.raises(ValueError, match="precision"):
         induced_velocity_gradient(x, x, g, s, GAUSSIAN_ERF, precision="half")
+    # cores so small that h ~ 1/σ⁵ overflows float32: auto falls back, an explicit ask fails
+    with pytest.raises(ValueError, match="core sizes"):
+        induced_velocity_gradient(x, x, g, s * 1e-5, GAUSSIAN_ERF, precision="float32")
+    with pytest.raises(ValueError, match="core sizes"):
+        induced_velocity_gradient_fast(x, x, g, s * 1e-5, GAUSSIAN_ERF, precision="float32")
     stats = {}
+    induced_velocity_gradient_fast(x, x, g, s * 1e-5, GAUSSIAN_ERF, accuracy=1e-3, stats=stats)
+    assert stats["near_precision"] == "float64"
     induced_velocity_gradient_fast(x, x, g, s, WINCKELMANS, accuracy=1e-3, stats=stats)
     assert stats["near_precision"] == "float64"
     induced_velocity_gradient_fast(x, x, g, s, GAUSSIAN_ERF, accuracy=1e-6, stats=stats)

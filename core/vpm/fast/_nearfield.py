@@ -134,7 +134,9 @@ def _row_erf(xi, yi, zi, ai, sx, sy, sz, sgx, sgy, sgz, ss2, beta, j0, j1, skip,
     j20 = 0.0
     j21 = 0.0
     j22 = 0.0
-    for j in range(j0, j1):
+    sx, sy, sz, sgx, sgy, sgz, ss2 = (
+        sx[j0:j1], sy[j0:j1], sz[j0:j1], sgx[j0:j1], sgy[j0:j1], sgz[j0:j1], ss2[j0:j1])
+    for j in range(sx.shape[0]):  # from 0: no wraparound gathers (see _single)
         dx = xi - sx[j]
         dy = yi - sy[j]
         dz = zi - sz[j]
@@ -184,7 +186,10 @@ def _row_erf_src(xi, yi, zi, sx, sy, sz, sgx, sgy, sgz, sis1, sis2, j0, j1, skip
     j20 = 0.0
     j21 = 0.0
     j22 = 0.0
-    for j in range(j0, j1):
+    sx, sy, sz, sgx, sgy, sgz, sis1, sis2 = (
+        sx[j0:j1], sy[j0:j1], sz[j0:j1], sgx[j0:j1], sgy[j0:j1], sgz[j0:j1], sis1[j0:j1],
+        sis2[j0:j1])
+    for j in range(sx.shape[0]):  # from 0: no wraparound gathers (see _single)
         dx = xi - sx[j]
         dy = yi - sy[j]
         dz = zi - sz[j]
@@ -234,7 +239,9 @@ def _row_singular(xi, yi, zi, ai, sx, sy, sz, sgx, sgy, sgz, ss2, beta, j0, j1, 
     j20 = 0.0
     j21 = 0.0
     j22 = 0.0
-    for j in range(j0, j1):
+    sx, sy, sz, sgx, sgy, sgz = (
+        sx[j0:j1], sy[j0:j1], sz[j0:j1], sgx[j0:j1], sgy[j0:j1], sgz[j0:j1])
+    for j in range(sx.shape[0]):  # from 0: no wraparound gathers (see _single)
         dx = xi - sx[j]
         dy = yi - sy[j]
         dz = zi - sz[j]
@@ -286,7 +293,9 @@ def _row_generic(xi, yi, zi, ai, sx, sy, sz, sgx, sgy, sgz, ss2, beta, j0, j1, s
     j20 = 0.0
     j21 = 0.0
     j22 = 0.0
-    for j in range(j0, j1):
+    sx, sy, sz, sgx, sgy, sgz, ss2 = (
+        sx[j0:j1], sy[j0:j1], sz[j0:j1], sgx[j0:j1], sgy[j0:j1], sgz[j0:j1], ss2[j0:j1])
+    for j in range(sx.shape[0]):  # from 0: no wraparound gathers (see _single)
         dx = xi - sx[j]
         dy = yi - sy[j]
         dz = zi - sz[j]

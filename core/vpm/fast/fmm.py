@@ -20,6 +20,7 @@ import time
 import numpy as np
 
 from vortexhub.core.vpm import kernels
+from vortexhub.core.vpm._single import F32_MIN_SIGMA
 from vortexhub.core.vpm.fast._expansion import downward, m2l, upward
 from vortexhub.core.vpm.fast._l2p import l2p_all
 from vortexhub.core.vpm.fast._multiindex import tables
@@ -60,22 +61,28 @@ KSIG_TOL_MAX = 0.1
 KSIG_TOL_ALGEBRAIC = 1.0
 
 
-def near_precision(kernel_id, accuracy, precision="auto"):
+def near_precision(kernel_id, accuracy, precision="auto", min_sigma=1.0):
     """``"float32"`` or ``"float64"``: the arithmetic of the near-field rows.
 
     ``"auto"`` takes float32 for the Gaussian-erf kernel when ``accuracy >= F32_MIN_ACCURACY``,
     float64 otherwise. The singular kernel has float32 rows too, used only when asked for (its
     close pairs, 1/r³ unbounded, lose ~1e-5 in float32); ``"float32"`` asked for another kernel
-    is an error.
+    is an error. Gaussian-erf cores below ``_single.F32_MIN_SIGMA`` [m] (h ~ 1/σ⁵ would
+    overflow float32) make ``auto`` take float64 and ``"float32"`` an error.
     """
     if precision not in ("auto", "float32", "float64"):
         raise ValueError(f"precision must be 'auto', 'float32' or 'float64', got {precision!r}")
     has_f32 = kernel_id in (kernels.GAUSSIAN_ERF, kernels.SINGULAR)
+    small = kernel_id != kernels.SINGULAR and float(min_sigma) < F32_MIN_SIGMA
+    if precision == "float32" and small:
+        raise ValueError(f"precision 'float32' needs core sizes >= {F32_MIN_SIGMA:g} m (1/σ⁵ "
+                         f"overflows float32 below), got min sigma {float(min_sigma):g} m")
     if precision == "float32" and not has_f32:
         raise ValueError("float32 rows exist for the gaussian_erf and singular kernels only, "
                          f"not for kernel id {kernel_id}")
     if precision == "auto":
-        auto32 = kernel_id == kernels.GAUSSIAN_ERF and float(accuracy) >= F32_MIN_ACCURACY
+        auto32 = (kernel_id == kernels.GAUSSIAN_ERF and float(accuracy) >= F32_MIN_ACCURACY
+                  and not small)
         return "float32" if auto32 else "float64"
     return precision
 
@@ -192,9 +199,10 @@ def induced_velocity_gradient_fast(targets_x, src_x, src_gamma, src_sigma, kerne
     u : (M, 3) array [m/s]
     J : (M, 3, 3) array [1/s], J[i, a, b] = ∂u_a/∂x_b.
     """
-    near_prec = near_precision(kernel_id, accuracy, precision)
     tx, sx, gam, ssig, tsig, kid, out_u, out_J = checked(
         targets_x, src_x, src_gamma, src_sigma, kernel_id, target_sigma, out_u, out_J, True)
+    min_sigma = min(ssig.min(initial=np.inf), np.inf if tsig is None else tsig.min(initial=np.inf))
+    near_prec = near_precision(kid, accuracy, precision, min_sigma)
     m, n = tx.shape[0], sx.shape[0]
     if not accumulate:
         out_u[...] = 0.0
