@@ -169,30 +169,3 @@ def downward(L, parent, center, mono, sh_i, sh_c, nt):
             L[c, sm, 0] += f * L[pa, big, 0]
             L[c, sm, 1] += f * L[pa, big, 1]
             L[c, sm, 2] += f * L[pa, big, 2]
-
-
-@njit(cache=True, inline="always")
-def l2p(L, c, h0, h1, h2, mono, gr_i, gr_c, he_i, he_c, w, grad, hess):
-    """Gradient grad[axis, comp] and Hessian hess[pair, comp] of the local expansion of cell c
-    at offset h from its centre (pairs: xx yy zz xy xz yz)."""
-    _monomials(h0, h1, h2, mono, w)
-    for a in range(3):
-        for q in range(3):
-            grad[a, q] = 0.0
-    for a in range(6):
-        for q in range(3):
-            hess[a, q] = 0.0
-    for r in range(gr_i.shape[0]):
-        k = gr_i[r, 0]
-        f = gr_c[r] * w[gr_i[r, 2]]
-        a = gr_i[r, 1]
-        grad[a, 0] += f * L[c, k, 0]
-        grad[a, 1] += f * L[c, k, 1]
-        grad[a, 2] += f * L[c, k, 2]
-    for r in range(he_i.shape[0]):
-        k = he_i[r, 0]
-        f = he_c[r] * w[he_i[r, 2]]
-        a = he_i[r, 1]
-        hess[a, 0] += f * L[c, k, 0]
-        hess[a, 1] += f * L[c, k, 1]
-        hess[a, 2] += f * L[c, k, 2]

@@ -1,11 +1,73 @@
-"""Evaluation of the local expansions at the targets (L2P) as velocity and velocity gradient."""
+"""Evaluation of the local expansions at the targets (L2P) as velocity and velocity gradient.
+
+The targets of a leaf are handled together, as lanes: their monomials W[t, lane] of the offsets
+from the leaf centre are built row by row, and every row of the gradient and Hessian tables is
+then one unit-stride (vectorised) multiply-add over the lanes, with the table coefficient times
+the leaf's local coefficient as a scalar. (A target at a time, the same tables ran as scalar
+code: 0.86 s at 1M targets, p = 6.)
+"""
 
 import numpy as np
 from numba import njit, prange
 
-from vortexhub.core.vpm.fast._expansion import l2p
-
 INV4PI = 1.0 / (4.0 * np.pi)
+
+
+@njit(cache=True, inline="always", fastmath=True)
+def _axpy(y, a, x, n):
+    for lane in range(n):
+        y[lane] += a * x[lane]
+
+
+@njit(cache=True, fastmath=True)
+def _l2p_leaf(L, c, tx, i0, n, tcenter, mono, gr_i, gr_c, he_i, he_c, W, G, H, u, J):
+    """u and J (M, 9) += the local expansion of leaf ``c`` at its targets i0 .. i0 + n."""
+    for lane in range(n):
+        W[0, lane] = 1.0
+    hx = tx[i0:i0 + n, 0]
+    hy = tx[i0:i0 + n, 1]
+    hz = tx[i0:i0 + n, 2]
+    for t in range(1, mono.shape[0]):
+        src = W[mono[t, 0]]
+        dst = W[t]
+        a = mono[t, 1]
+        ca = tcenter[c, a]
+        h = hx if a == 0 else (hy if a == 1 else hz)
+        for lane in range(n):
+            dst[lane] = src[lane] * (h[lane] - ca)
+    G[:, :, :n] = 0.0
+    H[:, :, :n] = 0.0
+    for r in range(gr_i.shape[0]):
+        k = gr_i[r, 0]
+        a = gr_i[r, 1]
+        w = W[gr_i[r, 2]]
+        f = gr_c[r]
+        _axpy(G[a, 0], f * L[c, k, 0], w, n)
+        _axpy(G[a, 1], f * L[c, k, 1], w, n)
+        _axpy(G[a, 2], f * L[c, k, 2], w, n)
+    for r in range(he_i.shape[0]):
+        k = he_i[r, 0]
+        a = he_i[r, 1]
+        w = W[he_i[r, 2]]
+        f = he_c[r]
+        _axpy(H[a, 0], f * L[c, k, 0], w, n)
+        _axpy(H[a, 1], f * L[c, k, 1], w, n)
+        _axpy(H[a, 2], f * L[c, k, 2], w, n)
+    # G[b, comp] = d_b phi_comp, H[pair, comp] (pairs xx yy zz xy xz yz)
+    for lane in range(n):
+        i = i0 + lane
+        u[i, 0] += INV4PI * (G[1, 2, lane] - G[2, 1, lane])
+        u[i, 1] += INV4PI * (G[2, 0, lane] - G[0, 2, lane])
+        u[i, 2] += INV4PI * (G[0, 1, lane] - G[1, 0, lane])
+        J[i, 0] += INV4PI * (H[3, 2, lane] - H[4, 1, lane])
+        J[i, 1] += INV4PI * (H[1, 2, lane] - H[5, 1, lane])
+        J[i, 2] += INV4PI * (H[5, 2, lane] - H[2, 1, lane])
+        J[i, 3] += INV4PI * (H[4, 0, lane] - H[0, 2, lane])
+        J[i, 4] += INV4PI * (H[5, 0, lane] - H[3, 2, lane])
+        J[i, 5] += INV4PI * (H[2, 0, lane] - H[4, 2, lane])
+        J[i, 6] += INV4PI * (H[0, 1, lane] - H[3, 0, lane])
+        J[i, 7] += INV4PI * (H[3, 1, lane] - H[1, 0, lane])
+        J[i, 8] += INV4PI * (H[4, 1, lane] - H[5, 0, lane])
 
 
 @njit(cache=True, parallel=True, fastmath=True)
@@ -17,23 +79,14 @@ def l2p_all(L, tx, tleaves, tstart, tcount, tcenter, mono, gr_i, gr_c, he_i, he_
     """
     nl = tleaves.shape[0]
     nchunk = min(nl, 512)
-    # Hessian pair index of (b, d): xx yy zz xy xz yz
-    hp = np.array([[0, 3, 4], [3, 1, 5], [4, 5, 2]])
+    nmax = 1
+    for li in range(nl):
+        nmax = max(nmax, tcount[tleaves[li]])
     for ch in prange(nchunk):
-        w = np.empty(nt + 1)
-        w[nt] = 0.0
-        grad = np.empty((3, 3))
-        hess = np.empty((6, 3))
+        W = np.zeros((nt + 1, nmax))
+        G = np.zeros((3, 3, nmax))
+        H = np.zeros((6, 3, nmax))
         for li in range(ch, nl, nchunk):
             c = tleaves[li]
-            for i in range(tstart[c], tstart[c] + tcount[c]):
-                l2p(L, c, tx[i, 0] - tcenter[c, 0], tx[i, 1] - tcenter[c, 1],
-                    tx[i, 2] - tcenter[c, 2], mono, gr_i, gr_c, he_i, he_c, w, grad, hess)
-                # grad[b, comp] = d_b phi_comp
-                u[i, 0] += INV4PI * (grad[1, 2] - grad[2, 1])
-                u[i, 1] += INV4PI * (grad[2, 0] - grad[0, 2])
-                u[i, 2] += INV4PI * (grad[0, 1] - grad[1, 0])
-                for d in range(3):
-                    J[i, d] += INV4PI * (hess[hp[1, d], 2] - hess[hp[2, d], 1])
-                    J[i, 3 + d] += INV4PI * (hess[hp[2, d], 0] - hess[hp[0, d], 2])
-                    J[i, 6 + d] += INV4PI * (hess[hp[0, d], 1] - hess[hp[1, d], 0])
+            _l2p_leaf(L, c, tx, tstart[c], tcount[c], tcenter, mono, gr_i, gr_c, he_i, he_c,
+                      W, G, H, u, J)
