@@ -97,7 +97,6 @@ def m2l(tcenter, scenter, M, L, ptr, src, rec, deg, m2l_i, m2l_c, m2l_kptr, nt):
         Mb = np.zeros((nt, 3, nmax))
         R = np.zeros((3, nmax))
         inv = np.zeros(nmax)
-        acc = np.zeros((3, nmax))
         for a in range(ch, na, nchunk):
             q0 = ptr[a]
             nb = ptr[a + 1] - q0
@@ -120,18 +119,16 @@ def m2l(tcenter, scenter, M, L, ptr, src, rec, deg, m2l_i, m2l_c, m2l_kptr, nt):
                             A[rec[t, 4]], A[rec[t, 5]], R[0], R[1], R[2], inv,
                             -(2.0 * m - 1.0) / m, -(m - 1.0) / m, nb)
             for k in range(nt):
-                acc[:, :nb] = 0.0
-                for r in range(m2l_kptr[k], m2l_kptr[k + 1]):
-                    n = m2l_i[r, 1]
-                    _axpy3(acc[0], acc[1], acc[2], A[m2l_i[r, 2]], Mb[n, 0], Mb[n, 1], Mb[n, 2],
-                           m2l_c[r], nb)
                 s0 = 0.0
                 s1 = 0.0
                 s2 = 0.0
-                for lane in range(nb):
-                    s0 += acc[0, lane]
-                    s1 += acc[1, lane]
-                    s2 += acc[2, lane]
+                for r in range(m2l_kptr[k], m2l_kptr[k + 1]):
+                    n = m2l_i[r, 1]
+                    d0, d1, d2 = _dot3(A[m2l_i[r, 2]], Mb[n, 0], Mb[n, 1], Mb[n, 2], nb)
+                    c = m2l_c[r]
+                    s0 += c * d0
+                    s1 += c * d1
+                    s2 += c * d2
                 L[a, k, 0] += s0
                 L[a, k, 1] += s1
                 L[a, k, 2] += s2
@@ -145,12 +142,17 @@ def _taylor_row(out, a0, a1, a2, a3, a4, a5, r0, r1, r2, inv, c1, c2, nb):
 
 
 @njit(cache=True, inline="always", fastmath=True)
-def _axpy3(s0, s1, s2, a, m0, m1, m2, c, nb):
+def _dot3(a, m0, m1, m2, nb):
+    """(a . m0, a . m1, a . m2) over the first nb lanes: sums in registers, no store traffic
+    (an axpy into accumulator rows, the former form, was bound by their loads and stores)."""
+    d0 = 0.0
+    d1 = 0.0
+    d2 = 0.0
     for lane in range(nb):
-        f = c * a[lane]
-        s0[lane] += f * m0[lane]
-        s1[lane] += f * m1[lane]
-        s2[lane] += f * m2[lane]
+        d0 += a[lane] * m0[lane]
+        d1 += a[lane] * m1[lane]
+        d2 += a[lane] * m2[lane]
+    return d0, d1, d2
 
 
 @njit(cache=True, fastmath=True)
