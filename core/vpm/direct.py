@@ -30,7 +30,7 @@ singular 0.29 G pairs/s. See docs/theory_vpm.md §3 for the roofline.
 
 ``precision="float32"`` (Gaussian-erf and singular kernels): the rows of
 ``vortexhub.core.vpm._single`` over sources stored as float32 offsets from the centre of a
-block of 128 Morton-ordered targets; 0.28 G pairs/s for gaussian_erf u + ∇u (46 GFLOP/s of the
+block of 128 Morton-ordered targets; 0.27 G pairs/s for gaussian_erf u + ∇u (44 GFLOP/s of the
 64 float32 peak), relative L2 error ~1e-6 against float64 (docs/theory_fast.md).
 """
 

@@ -10,13 +10,14 @@ import time
 
 import numpy as np
 
-# Measured 2026-12-13 14:15 UTC on the 2-core AMD EPYC (znver1, AVX2), quiet (load ~1),
+# Measured 2026-12-13 ~14:10 UTC on the 2-core AMD EPYC (znver1, AVX2), quiet (load ~1-2),
 # wake-like cloud, Gaussian-erf kernel, u and grad u, accuracy 1e-4 (so the FMM's near field is
-# float32), leaf size 96, against the float64 direct.induced_velocity_gradient: 591 and 584 in
-# two runs (N = 500: direct 2.3 ms, fast 2.8 ms; N = 1000: 9.1 ms vs 5.3 ms). Below ~1000 the
-# FMM is one leaf of float32 near field, so most of its lead there is float32's. Earlier
-# figures: 1750 (float64 near field, leaf 64, load 3-5). Re-measure after changing a kernel.
-CROSSOVER_N = 590
+# float32), leaf size 96, against the float64 direct.induced_velocity_gradient: 503 and 447 in
+# two runs of measure_crossover(sizes=(125, ..., 2000), repeat=5) (N = 500: direct 2.4 ms,
+# fast 2.2-2.5 ms; N = 1000: 9-10 ms vs 4-5 ms); the benchmark's own run gave 301. Below ~1000
+# the FMM is a few leaves of float32 near field, so most of its lead there is float32's.
+# Earlier: 1750 (float64 near field, leaf 64, load 3-5). Re-measure after changing a kernel.
+CROSSOVER_N = 480
 
 
 def crossover_n():
@@ -43,7 +44,7 @@ def _best_time(fn, repeat):
     return best
 
 
-def measure_crossover(sizes=(250, 500, 1000, 2000, 4000), accuracy=1e-4, repeat=3, seed=0):
+def measure_crossover(sizes=(125, 250, 500, 1000, 2000), accuracy=1e-4, repeat=3, seed=0):
     """Time direct and FMM (self-interaction of a wake-like cloud) at several sizes.
 
     Returns ``(crossover, rows)`` with rows ``(n, t_direct [s], t_fast [s])`` and the crossover
