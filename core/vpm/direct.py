@@ -295,8 +295,9 @@ def induced_velocity_gradient(targets_x, src_x, src_gamma, src_sigma, kernel_id,
     precision : {"float64", "float32"}
         Arithmetic of the pair loop. float32 (Gaussian-erf and singular kernels): pair offsets
         from a nearby centre, kernel and row sums in float32, results added in float64; about
-        2.7x the pair rate of float64 on AVX2 for a relative L2 error of ~1e-7 in u and ∇u
-        (Gaussian-erf; measured in ``benchmarks/vpm_direct.py``, bounded in the tests).
+        2.7x the pair rate of float64 on AVX2 for a relative L2 error of ~1e-6 in u and ∇u
+        (Gaussian-erf: 5e-7 to 2e-6 at 5k to 50k particles, ``benchmarks/vpm_direct.py``;
+        bounded in tests/unit/test_vpm_single.py). Needs σ >= 1e-6 m.
 
     Returns
     -------
