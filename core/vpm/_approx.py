@@ -18,16 +18,22 @@ HALF_LN2 = 0.34657359027997264
 
 @intrinsic
 def _pow2(typingctx, nf):
-    """2**n for an integral float64 ``nf`` in [-1022, 1023] built from its bits (vectorisable)."""
-    sig = types.float64(types.float64)
+    """2**n built from its bits (vectorisable) for an integral ``n``: float64 n in
+    [-1022, 1023] (exponent bias 1023, 52 mantissa bits) or float32 n in [-126, 127] (bias 127,
+    23 bits); the result has the type of ``n``."""
+    single = nf == types.float32
+    sig = types.float32(types.float32) if single else types.float64(types.float64)
+    int_t = ir.IntType(32 if single else 64)
+    bias, shift = (127, 23) if single else (1023, 52)
 
     def codegen(context, builder, signature, args):
         (x,) = args
-        n32 = builder.fptosi(x, ir.IntType(32))
-        n64 = builder.sext(n32, ir.IntType(64))
-        biased = builder.add(n64, ir.Constant(ir.IntType(64), 1023))
-        bits = builder.shl(biased, ir.Constant(ir.IntType(64), 52))
-        return builder.bitcast(bits, ir.DoubleType())
+        n = builder.fptosi(x, ir.IntType(32))
+        if not single:
+            n = builder.sext(n, int_t)
+        biased = builder.add(n, ir.Constant(int_t, bias))
+        bits = builder.shl(biased, ir.Constant(int_t, shift))
+        return builder.bitcast(bits, ir.FloatType() if single else ir.DoubleType())
 
     return sig, codegen
 

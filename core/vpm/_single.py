@@ -23,30 +23,18 @@ relative errors, checked by the tests, are below 3e-7, i.e. a few float32 ulps.
 from math import erfc, exp, factorial, log, pi, sqrt
 
 import numpy as np
-from llvmlite import ir
-from numba import njit, types
-from numba.extending import intrinsic
+from numba import njit
+
+from vortexhub.core.vpm._approx import _pow2
+from vortexhub.core.vpm.kernels import GAUSSIAN_ERF, SINGULAR
 
 F32 = np.float32
+# the kernels that have float32 rows here
+F32_KERNELS = (GAUSSIAN_ERF, SINGULAR)
 # regularised float32 rows need σ >= this [m]: h ~ 1/σ⁵ is 1e30 at 1e-6 m (float32 max 3.4e38)
 F32_MIN_SIGMA = 1e-6
 RHO_EXP_MAX = 6.5
 RHO2_SERIES_MAX = 2.0
-
-
-@intrinsic
-def _pow2_f32(typingctx, nf):
-    """2**n for an integral float32 ``n`` in [-126, 127] built from its bits (vectorisable)."""
-    sig = types.float32(types.float32)
-
-    def codegen(context, builder, signature, args):
-        (x,) = args
-        n32 = builder.fptosi(x, ir.IntType(32))
-        biased = builder.add(n32, ir.Constant(ir.IntType(32), 127))
-        bits = builder.shl(biased, ir.Constant(ir.IntType(32), 23))
-        return builder.bitcast(bits, ir.FloatType())
-
-    return sig, codegen
 
 
 def _cheb_monomial(fun, a, b, deg, n=4000):
@@ -114,7 +102,7 @@ def exp_f32(x):
     p = p * r + E2
     p = p * r + E1
     p = p * r + E0
-    return p * _pow2_f32(n)
+    return p * _pow2(n)
 
 
 @njit(cache=True, inline="always", fastmath=True, error_model="numpy")
@@ -182,7 +170,9 @@ def singular_qh_f32(r2):
 
 
 @njit(cache=True, inline="always", fastmath=True, error_model="numpy")
-def _terms(q, h, dx, dy, dz, gx, gy, gz):
+def pair_terms(q, h, dx, dy, dz, gx, gy, gz):
+    """The 12 sums' terms of one pair (u: q d x Γ; ∇u row-major). No constants, so it keeps
+    the precision of its arguments: the float64 rows of ``fast._nearfield`` use it too."""
     cx = dy * gz - dz * gy
     cy = dz * gx - dx * gz
     cz = dx * gy - dy * gx
@@ -192,6 +182,13 @@ def _terms(q, h, dx, dy, dz, gx, gy, gz):
     return (q * cx, q * cy, q * cz, hx * dx, hx * dy + q * gz, hx * dz - q * gy,
             hy * dx - q * gz, hy * dy, hy * dz + q * gx, hz * dx + q * gy, hz * dy - q * gx,
             hz * dz)
+
+
+@njit(cache=True, inline="always", fastmath=True, error_model="numpy")
+def add_terms(a, t):
+    """Element-wise sum of two 12-tuples (the row accumulators and one pair's terms)."""
+    return (a[0] + t[0], a[1] + t[1], a[2] + t[2], a[3] + t[3], a[4] + t[4], a[5] + t[5],
+            a[6] + t[6], a[7] + t[7], a[8] + t[8], a[9] + t[9], a[10] + t[10], a[11] + t[11])
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
@@ -219,10 +216,7 @@ def row_erf_f32(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, 
             is3 = is2 * np.sqrt(is2)
             q = gg * is3
             q = ZERO if (skip and r2 == ZERO) else q
-            t = _terms(q, hh * is3 * is2, dx, dy, dz, rgx[j], rgy[j], rgz[j])
-            a = (a[0] + t[0], a[1] + t[1], a[2] + t[2], a[3] + t[3], a[4] + t[4], a[5] + t[5],
-                 a[6] + t[6], a[7] + t[7], a[8] + t[8], a[9] + t[9], a[10] + t[10],
-                 a[11] + t[11])
+            a = add_terms(a, pair_terms(q, hh * is3 * is2, dx, dy, dz, rgx[j], rgy[j], rgz[j]))
     else:
         for j in range(n):
             dx = xi - rx[j]
@@ -234,10 +228,7 @@ def row_erf_f32(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, 
             is3 = is2 * ri1[j]
             q = gg * is3
             q = ZERO if (skip and r2 == ZERO) else q
-            t = _terms(q, hh * is3 * is2, dx, dy, dz, rgx[j], rgy[j], rgz[j])
-            a = (a[0] + t[0], a[1] + t[1], a[2] + t[2], a[3] + t[3], a[4] + t[4], a[5] + t[5],
-                 a[6] + t[6], a[7] + t[7], a[8] + t[8], a[9] + t[9], a[10] + t[10],
-                 a[11] + t[11])
+            a = add_terms(a, pair_terms(q, hh * is3 * is2, dx, dy, dz, rgx[j], rgy[j], rgz[j]))
     return a
 
 
@@ -251,7 +242,5 @@ def row_singular_f32(xi, yi, zi, rx, ry, rz, rgx, rgy, rgz, j0, j1):
         dy = yi - ry[j]
         dz = zi - rz[j]
         q, h = singular_qh_f32(dx * dx + dy * dy + dz * dz)
-        t = _terms(q, h, dx, dy, dz, rgx[j], rgy[j], rgz[j])
-        a = (a[0] + t[0], a[1] + t[1], a[2] + t[2], a[3] + t[3], a[4] + t[4], a[5] + t[5],
-             a[6] + t[6], a[7] + t[7], a[8] + t[8], a[9] + t[9], a[10] + t[10], a[11] + t[11])
+        a = add_terms(a, pair_terms(q, h, dx, dy, dz, rgx[j], rgy[j], rgz[j]))
     return a

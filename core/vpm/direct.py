@@ -37,13 +37,17 @@ block of 128 Morton-ordered targets; 0.27 G pairs/s for gaussian_erf u + ∇u (4
 import numpy as np
 from numba import njit, prange
 
-from vortexhub.core.vpm._single import F32_MIN_SIGMA, row_erf_f32, row_singular_f32
+from vortexhub.core.vpm._single import (
+    F32_KERNELS,
+    F32_MIN_SIGMA,
+    row_erf_f32,
+    row_singular_f32,
+)
 from vortexhub.core.vpm.fast._tree import morton_keys
 from vortexhub.core.vpm.inputs import checked
 from vortexhub.core.vpm.kernels import _INV_4PI, GAUSSIAN_ERF, SINGULAR, pair_q, pair_qh
 
 PRECISIONS = ("float64", "float32")
-F32_KERNELS = (GAUSSIAN_ERF, SINGULAR)
 F32_TARGET_BLOCK = 128
 
 

@@ -19,6 +19,21 @@ def _axpy(y, a, x, n):
         y[lane] += a * x[lane]
 
 
+@njit(cache=True, inline="always", fastmath=True)
+def _apply_table(out, rows_i, rows_c, W, L, c, n):
+    """out[:, :, :n] = sum over table rows (k, a, w) of c_r L[c, k, comp] W[w, lanes] into
+    out[a, comp]: the gradient (a = axis) or Hessian (a = pair) of the local expansion."""
+    out[:, :, :n] = 0.0
+    for r in range(rows_i.shape[0]):
+        k = rows_i[r, 0]
+        a = rows_i[r, 1]
+        w = W[rows_i[r, 2]]
+        f = rows_c[r]
+        _axpy(out[a, 0], f * L[c, k, 0], w, n)
+        _axpy(out[a, 1], f * L[c, k, 1], w, n)
+        _axpy(out[a, 2], f * L[c, k, 2], w, n)
+
+
 @njit(cache=True, fastmath=True)
 def _l2p_leaf(L, c, tx, i0, n, tcenter, mono, gr_i, gr_c, he_i, he_c, W, G, H, u, J):
     """u and J (M, 9) += the local expansion of leaf ``c`` at its targets i0 .. i0 + n."""
@@ -35,24 +50,8 @@ def _l2p_leaf(L, c, tx, i0, n, tcenter, mono, gr_i, gr_c, he_i, he_c, W, G, H, u
         h = hx if a == 0 else (hy if a == 1 else hz)
         for lane in range(n):
             dst[lane] = src[lane] * (h[lane] - ca)
-    G[:, :, :n] = 0.0
-    H[:, :, :n] = 0.0
-    for r in range(gr_i.shape[0]):
-        k = gr_i[r, 0]
-        a = gr_i[r, 1]
-        w = W[gr_i[r, 2]]
-        f = gr_c[r]
-        _axpy(G[a, 0], f * L[c, k, 0], w, n)
-        _axpy(G[a, 1], f * L[c, k, 1], w, n)
-        _axpy(G[a, 2], f * L[c, k, 2], w, n)
-    for r in range(he_i.shape[0]):
-        k = he_i[r, 0]
-        a = he_i[r, 1]
-        w = W[he_i[r, 2]]
-        f = he_c[r]
-        _axpy(H[a, 0], f * L[c, k, 0], w, n)
-        _axpy(H[a, 1], f * L[c, k, 1], w, n)
-        _axpy(H[a, 2], f * L[c, k, 2], w, n)
+    _apply_table(G, gr_i, gr_c, W, L, c, n)
+    _apply_table(H, he_i, he_c, W, L, c, n)
     # G[b, comp] = d_b phi_comp, H[pair, comp] (pairs xx yy zz xy xz yz)
     for lane in range(n):
         i = i0 + lane

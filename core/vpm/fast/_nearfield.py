@@ -21,7 +21,7 @@ from math import erfc, exp, factorial, pi, sqrt
 import numpy as np
 from numba import njit, prange
 
-from vortexhub.core.vpm._single import row_erf_f32, row_singular_f32
+from vortexhub.core.vpm._single import add_terms, pair_terms, row_erf_f32, row_singular_f32
 from vortexhub.core.vpm.kernels import GAUSSIAN_ERF, SINGULAR, pair_qh
 
 SQ2PI = sqrt(2.0 / pi)
@@ -119,24 +119,19 @@ def _erf_fh(rho2, is1, is2):
     return g3 * is3, hh * is3 * is2
 
 
+# The float64 rows: sums over sources j0..j1 of one target of the 12 pair terms
+# (``_single.pair_terms``: u and ∇u, unscaled). Arrays are sliced and the loops run from 0, so
+# that numba's negative-index wraparound does not turn the loads into gathers (see _single).
+_ZERO12 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+
 @njit(cache=True, inline="always", fastmath=True, error_model="numpy")
-def _row_erf(xi, yi, zi, ai, sx, sy, sz, sgx, sgy, sgz, ss2, beta, j0, j1, skip, kid):
-    """Sums over sources j0..j1 of f (d x Gamma) and of the gradient terms."""
-    u0 = 0.0
-    u1 = 0.0
-    u2 = 0.0
-    j00 = 0.0
-    j01 = 0.0
-    j02 = 0.0
-    j10 = 0.0
-    j11 = 0.0
-    j12 = 0.0
-    j20 = 0.0
-    j21 = 0.0
-    j22 = 0.0
+def _row_erf(xi, yi, zi, ai, sx, sy, sz, sgx, sgy, sgz, ss2, beta, j0, j1, skip):
+    """Gaussian-erf row with the pair core sigma^2 = ai + beta ss2[j]."""
+    acc = _ZERO12
     sx, sy, sz, sgx, sgy, sgz, ss2 = (
         sx[j0:j1], sy[j0:j1], sz[j0:j1], sgx[j0:j1], sgy[j0:j1], sgz[j0:j1], ss2[j0:j1])
-    for j in range(sx.shape[0]):  # from 0: no wraparound gathers (see _single)
+    for j in range(sx.shape[0]):
         dx = xi - sx[j]
         dy = yi - sy[j]
         dz = zi - sz[j]
@@ -144,52 +139,18 @@ def _row_erf(xi, yi, zi, ai, sx, sy, sz, sgx, sgy, sgz, ss2, beta, j0, j1, skip,
         is2 = 1.0 / (ai + beta * ss2[j])
         f, h = _erf_fh(r2 * is2, np.sqrt(is2), is2)
         f = 0.0 if (skip and r2 == 0.0) else f
-        gx = sgx[j]
-        gy = sgy[j]
-        gz = sgz[j]
-        cx = dy * gz - dz * gy
-        cy = dz * gx - dx * gz
-        cz = dx * gy - dy * gx
-        u0 += f * cx
-        u1 += f * cy
-        u2 += f * cz
-        hx = h * cx
-        hy = h * cy
-        hz = h * cz
-        fx = f * gx
-        fy = f * gy
-        fz = f * gz
-        j00 += hx * dx
-        j01 += hx * dy + fz
-        j02 += hx * dz - fy
-        j10 += hy * dx - fz
-        j11 += hy * dy
-        j12 += hy * dz + fx
-        j20 += hz * dx + fy
-        j21 += hz * dy - fx
-        j22 += hz * dz
-    return u0, u1, u2, j00, j01, j02, j10, j11, j12, j20, j21, j22
+        acc = add_terms(acc, pair_terms(f, h, dx, dy, dz, sgx[j], sgy[j], sgz[j]))
+    return acc
 
 
 @njit(cache=True, inline="always", fastmath=True, error_model="numpy")
 def _row_erf_src(xi, yi, zi, sx, sy, sz, sgx, sgy, sgz, sis1, sis2, j0, j1, skip):
     """As ``_row_erf`` with the source core (sigma_ij = sigma_j, 1/sigma precomputed)."""
-    u0 = 0.0
-    u1 = 0.0
-    u2 = 0.0
-    j00 = 0.0
-    j01 = 0.0
-    j02 = 0.0
-    j10 = 0.0
-    j11 = 0.0
-    j12 = 0.0
-    j20 = 0.0
-    j21 = 0.0
-    j22 = 0.0
+    acc = _ZERO12
     sx, sy, sz, sgx, sgy, sgz, sis1, sis2 = (
         sx[j0:j1], sy[j0:j1], sz[j0:j1], sgx[j0:j1], sgy[j0:j1], sgz[j0:j1], sis1[j0:j1],
         sis2[j0:j1])
-    for j in range(sx.shape[0]):  # from 0: no wraparound gathers (see _single)
+    for j in range(sx.shape[0]):
         dx = xi - sx[j]
         dy = yi - sy[j]
         dz = zi - sz[j]
@@ -197,51 +158,17 @@ def _row_erf_src(xi, yi, zi, sx, sy, sz, sgx, sgy, sgz, sis1, sis2, j0, j1, skip
         is2 = sis2[j]
         f, h = _erf_fh(r2 * is2, sis1[j], is2)
         f = 0.0 if (skip and r2 == 0.0) else f
-        gx = sgx[j]
-        gy = sgy[j]
-        gz = sgz[j]
-        cx = dy * gz - dz * gy
-        cy = dz * gx - dx * gz
-        cz = dx * gy - dy * gx
-        u0 += f * cx
-        u1 += f * cy
-        u2 += f * cz
-        hx = h * cx
-        hy = h * cy
-        hz = h * cz
-        fx = f * gx
-        fy = f * gy
-        fz = f * gz
-        j00 += hx * dx
-        j01 += hx * dy + fz
-        j02 += hx * dz - fy
-        j10 += hy * dx - fz
-        j11 += hy * dy
-        j12 += hy * dz + fx
-        j20 += hz * dx + fy
-        j21 += hz * dy - fx
-        j22 += hz * dz
-    return u0, u1, u2, j00, j01, j02, j10, j11, j12, j20, j21, j22
+        acc = add_terms(acc, pair_terms(f, h, dx, dy, dz, sgx[j], sgy[j], sgz[j]))
+    return acc
 
 
 @njit(cache=True, inline="always", fastmath=True, error_model="numpy")
-def _row_singular(xi, yi, zi, ai, sx, sy, sz, sgx, sgy, sgz, ss2, beta, j0, j1, skip, kid):
-    """Sums over sources j0..j1 of f (d x Gamma) and of the gradient terms."""
-    u0 = 0.0
-    u1 = 0.0
-    u2 = 0.0
-    j00 = 0.0
-    j01 = 0.0
-    j02 = 0.0
-    j10 = 0.0
-    j11 = 0.0
-    j12 = 0.0
-    j20 = 0.0
-    j21 = 0.0
-    j22 = 0.0
+def _row_singular(xi, yi, zi, sx, sy, sz, sgx, sgy, sgz, j0, j1):
+    """Singular-kernel row (zero-distance pairs give nothing)."""
+    acc = _ZERO12
     sx, sy, sz, sgx, sgy, sgz = (
         sx[j0:j1], sy[j0:j1], sz[j0:j1], sgx[j0:j1], sgy[j0:j1], sgz[j0:j1])
-    for j in range(sx.shape[0]):  # from 0: no wraparound gathers (see _single)
+    for j in range(sx.shape[0]):
         dx = xi - sx[j]
         dy = yi - sy[j]
         dz = zi - sz[j]
@@ -249,53 +176,17 @@ def _row_singular(xi, yi, zi, ai, sx, sy, sz, sgx, sgy, sgz, ss2, beta, j0, j1, 
         ok = r2 > 0.0
         ir2 = 1.0 / (r2 if ok else 1.0)
         f = np.sqrt(ir2) * ir2 if ok else 0.0
-        h = -3.0 * f * ir2
-        f = 0.0 if (skip and r2 == 0.0) else f
-        gx = sgx[j]
-        gy = sgy[j]
-        gz = sgz[j]
-        cx = dy * gz - dz * gy
-        cy = dz * gx - dx * gz
-        cz = dx * gy - dy * gx
-        u0 += f * cx
-        u1 += f * cy
-        u2 += f * cz
-        hx = h * cx
-        hy = h * cy
-        hz = h * cz
-        fx = f * gx
-        fy = f * gy
-        fz = f * gz
-        j00 += hx * dx
-        j01 += hx * dy + fz
-        j02 += hx * dz - fy
-        j10 += hy * dx - fz
-        j11 += hy * dy
-        j12 += hy * dz + fx
-        j20 += hz * dx + fy
-        j21 += hz * dy - fx
-        j22 += hz * dz
-    return u0, u1, u2, j00, j01, j02, j10, j11, j12, j20, j21, j22
+        acc = add_terms(acc, pair_terms(f, -3.0 * f * ir2, dx, dy, dz, sgx[j], sgy[j], sgz[j]))
+    return acc
 
 
 @njit(cache=True, inline="always", fastmath=True, error_model="numpy")
 def _row_generic(xi, yi, zi, ai, sx, sy, sz, sgx, sgy, sgz, ss2, beta, j0, j1, skip, kid):
-    """Sums over sources j0..j1 of f (d x Gamma) and of the gradient terms."""
-    u0 = 0.0
-    u1 = 0.0
-    u2 = 0.0
-    j00 = 0.0
-    j01 = 0.0
-    j02 = 0.0
-    j10 = 0.0
-    j11 = 0.0
-    j12 = 0.0
-    j20 = 0.0
-    j21 = 0.0
-    j22 = 0.0
+    """Any kernel (``kernels.pair_qh``) with the pair core sigma^2 = ai + beta ss2[j]."""
+    acc = _ZERO12
     sx, sy, sz, sgx, sgy, sgz, ss2 = (
         sx[j0:j1], sy[j0:j1], sz[j0:j1], sgx[j0:j1], sgy[j0:j1], sgz[j0:j1], ss2[j0:j1])
-    for j in range(sx.shape[0]):  # from 0: no wraparound gathers (see _single)
+    for j in range(sx.shape[0]):
         dx = xi - sx[j]
         dy = yi - sy[j]
         dz = zi - sz[j]
@@ -303,31 +194,8 @@ def _row_generic(xi, yi, zi, ai, sx, sy, sz, sgx, sgy, sgz, ss2, beta, j0, j1, s
         s2 = ai + beta * ss2[j]
         f, h = pair_qh(kid, r2, s2, 1.0 / np.sqrt(s2))
         f = 0.0 if (skip and r2 == 0.0) else f
-        gx = sgx[j]
-        gy = sgy[j]
-        gz = sgz[j]
-        cx = dy * gz - dz * gy
-        cy = dz * gx - dx * gz
-        cz = dx * gy - dy * gx
-        u0 += f * cx
-        u1 += f * cy
-        u2 += f * cz
-        hx = h * cx
-        hy = h * cy
-        hz = h * cz
-        fx = f * gx
-        fy = f * gy
-        fz = f * gz
-        j00 += hx * dx
-        j01 += hx * dy + fz
-        j02 += hx * dz - fy
-        j10 += hy * dx - fz
-        j11 += hy * dy
-        j12 += hy * dz + fx
-        j20 += hz * dx + fy
-        j21 += hz * dy - fx
-        j22 += hz * dz
-    return u0, u1, u2, j00, j01, j02, j10, j11, j12, j20, j21, j22
+        acc = add_terms(acc, pair_terms(f, h, dx, dy, dz, sgx[j], sgy[j], sgz[j]))
+    return acc
 
 
 @njit(cache=True)
@@ -432,6 +300,26 @@ def _n_regularised(xi, yi, zi, ai, beta, kk2, key, blk, perm, bend, bc, bs2):
     return 0
 
 
+@njit(cache=True, inline="always")
+def _gather_row(perm, blk, bse, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, cx, cy, cz, row):
+    """Copy the sources of the sorted blocks into ``row`` (9, ns) of its own dtype: positions
+    minus (cx, cy, cz), Γ, σ², 1/σ, 1/σ²."""
+    k = 0
+    for m in range(perm.shape[0]):
+        kb = blk[perm[m]]
+        for j in range(bse[kb, 0], bse[kb, 1]):
+            row[0, k] = sx[j] - cx
+            row[1, k] = sy[j] - cy
+            row[2, k] = sz[j] - cz
+            row[3, k] = sgx[j]
+            row[4, k] = sgy[j]
+            row[5, k] = sgz[j]
+            row[6, k] = ss2[j]
+            row[7, k] = sis1[j]
+            row[8, k] = sis2[j]
+            k += 1
+
+
 @njit(cache=True, fastmath=True, error_model="numpy")
 def _p2p_leaf(a, kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, alpha, beta,
               tstart, tcount, tcenter, scount, ptr, src, skip_self, ksig, blocks, u, J):
@@ -440,29 +328,10 @@ def _p2p_leaf(a, kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2,
     kk2 = ksig * ksig
     key, blk, perm, bend, ns = _leaf_row_order(a, kernel_id, alpha, beta, ts2, tstart,
                                                tcount, tcenter, scount, ptr, src, blocks)
-    rx = np.empty(ns)
-    ry = np.empty(ns)
-    rz = np.empty(ns)
-    rgx = np.empty(ns)
-    rgy = np.empty(ns)
-    rgz = np.empty(ns)
-    r2s = np.empty(ns)
-    ri1 = np.empty(ns)
-    ri2 = np.empty(ns)
-    k = 0
-    for m in range(perm.shape[0]):
-        kb = blk[perm[m]]
-        for j in range(bse[kb, 0], bse[kb, 1]):
-            rx[k] = sx[j]
-            ry[k] = sy[j]
-            rz[k] = sz[j]
-            rgx[k] = sgx[j]
-            rgy[k] = sgy[j]
-            rgz[k] = sgz[j]
-            r2s[k] = ss2[j]
-            ri1[k] = sis1[j]
-            ri2[k] = sis2[j]
-            k += 1
+    row = np.empty((9, ns))
+    _gather_row(perm, blk, bse, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, 0.0, 0.0, 0.0, row)
+    rx, ry, rz, rgx, rgy, rgz, r2s, ri1, ri2 = (row[0], row[1], row[2], row[3], row[4], row[5],
+                                                row[6], row[7], row[8])
     for i in range(tstart[a], tstart[a] + tcount[a]):
         xi = tx[i, 0]
         yi = tx[i, 1]
@@ -474,12 +343,11 @@ def _p2p_leaf(a, kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2,
                              skip_self)
         elif kernel_id == GAUSSIAN_ERF:
             r = _row_erf(xi, yi, zi, ai, rx, ry, rz, rgx, rgy, rgz, r2s, beta, 0, nreg,
-                         skip_self, kernel_id)
+                         skip_self)
         else:
             r = _row_generic(xi, yi, zi, ai, rx, ry, rz, rgx, rgy, rgz, r2s, beta, 0, nreg,
                              skip_self, kernel_id)
-        s = _row_singular(xi, yi, zi, ai, rx, ry, rz, rgx, rgy, rgz, r2s, beta, nreg, ns,
-                          True, kernel_id)
+        s = _row_singular(xi, yi, zi, rx, ry, rz, rgx, rgy, rgz, nreg, ns)
         for c in range(3):
             u[i, c] -= INV4PI * (r[c] + s[c])
         for c in range(9):
@@ -489,7 +357,10 @@ def _p2p_leaf(a, kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2,
 @njit(cache=True, fastmath=True, error_model="numpy")
 def _p2p_leaf_f32(a, kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, alpha, beta,
                   tstart, tcount, tcenter, scount, ptr, src, skip_self, ksig, blocks, u, J):
-    """Near field of the targets of leaf ``a`` (float32 rows); see :func:`p2p_f32`."""
+    """Near field of the targets of leaf ``a`` with float32 rows (Gaussian-erf and singular,
+    ``vortexhub.core.vpm._single``): the row holds the sources' offsets from the leaf centre
+    in float32, so that a pair distance keeps float32's relative precision however far the
+    cloud is from the origin; the row sums are added to the float64 ``u`` and ``J``."""
     bptr, bse, bc, bs2 = blocks
     kk2 = ksig * ksig
     f32 = np.float32
@@ -498,29 +369,10 @@ def _p2p_leaf_f32(a, kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, s
     cx = tcenter[a, 0]
     cy = tcenter[a, 1]
     cz = tcenter[a, 2]
-    rx = np.empty(ns, f32)
-    ry = np.empty(ns, f32)
-    rz = np.empty(ns, f32)
-    rgx = np.empty(ns, f32)
-    rgy = np.empty(ns, f32)
-    rgz = np.empty(ns, f32)
-    r2s = np.empty(ns, f32)
-    ri1 = np.empty(ns, f32)
-    ri2 = np.empty(ns, f32)
-    k = 0
-    for m in range(perm.shape[0]):
-        kb = blk[perm[m]]
-        for j in range(bse[kb, 0], bse[kb, 1]):
-            rx[k] = sx[j] - cx
-            ry[k] = sy[j] - cy
-            rz[k] = sz[j] - cz
-            rgx[k] = sgx[j]
-            rgy[k] = sgy[j]
-            rgz[k] = sgz[j]
-            r2s[k] = ss2[j]
-            ri1[k] = sis1[j]
-            ri2[k] = sis2[j]
-            k += 1
+    row = np.empty((9, ns), f32)
+    _gather_row(perm, blk, bse, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, cx, cy, cz, row)
+    rx, ry, rz, rgx, rgy, rgz, r2s, ri1, ri2 = (row[0], row[1], row[2], row[3], row[4], row[5],
+                                                row[6], row[7], row[8])
     pairwise = alpha != 0.0
     for i in range(tstart[a], tstart[a] + tcount[a]):
         xi = tx[i, 0]
@@ -546,7 +398,7 @@ def _p2p_leaf_f32(a, kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, s
 @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
 def p2p(kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, alpha, beta,
         tleaves, tstart, tcount, tcenter, sstart, scount, ptr, src, skip_self, ksig,
-        blocks, u, J):
+        blocks, single, u, J):
     """Add the near-field velocity ``u`` (M, 3) and gradient ``J`` (M, 9) at the sorted targets.
 
     ``ptr``/``src`` list the source leaves of every target cell (CSR over the target cells);
@@ -555,6 +407,7 @@ def p2p(kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, alpha, b
     ``vortexhub.core.vpm.kernels.pair_qh``. With ``skip_self`` pairs at zero distance contribute
     nothing (the singular kernel always skips them), else their r -> 0 limit. ``sis1``,
     ``sis2`` are 1/sigma_j and 1/sigma_j^2 of the sources (used when ``alpha`` == 0).
+    ``single``: float32 rows (:func:`_p2p_leaf_f32`; Gaussian-erf and singular only).
 
     For every target leaf A the blocks (:func:`source_blocks`) of its near leaves are sorted
     by their distance from the centre of A in pair cores, ``(d - r_block) / sigma_block``, and
@@ -564,33 +417,18 @@ def p2p(kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, alpha, b
     kernel up to the last such block and with the singular one after it. Two long unit-stride
     rows per target vectorise fully, where many short runs spent most of their time in scalar
     remainders and the 12 horizontal reductions. Leaves marked singular by the traversal
-    (``-b - 1``) go to the end of the row.
-    """
-    nl = tleaves.shape[0]
-    nchunk = min(nl, 256)
-    for ch in prange(nchunk):  # strided chunks balance the threads; one leaf per target set
-        for li in range(ch, nl, nchunk):
-            _p2p_leaf(tleaves[li], kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1,
-                      sis2, alpha, beta, tstart, tcount, tcenter, scount, ptr, src, skip_self,
-                      ksig, blocks, u, J)
-
-
-@njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
-def p2p_f32(kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, alpha, beta,
-            tleaves, tstart, tcount, tcenter, sstart, scount, ptr, src, skip_self, ksig,
-            blocks, u, J):
-    """As :func:`p2p` (same arguments and row schedule) with float32 rows, Gaussian-erf and
-    singular kernels only (``vortexhub.core.vpm._single``).
-
-    The scratch row of target leaf A holds the sources' offsets from A's centre in float32
-    (and Γ, 1/σ, 1/σ², σ² in float32), so that a pair distance keeps float32's relative
-    precision however far the cloud is from the origin; the row sums are float32 and are added
-    to the float64 ``u`` and ``J``.
+    (``-b - 1``) go to the end of the row. Leaves are dealt to the threads in strided chunks
+    (a contiguous split left one core idle ~25 % of the time).
     """
     nl = tleaves.shape[0]
     nchunk = min(nl, 256)
     for ch in prange(nchunk):
         for li in range(ch, nl, nchunk):
-            _p2p_leaf_f32(tleaves[li], kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1,
+            if single:
+                _p2p_leaf_f32(tleaves[li], kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2,
+                              sis1, sis2, alpha, beta, tstart, tcount, tcenter, scount, ptr,
+                              src, skip_self, ksig, blocks, u, J)
+            else:
+                _p2p_leaf(tleaves[li], kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1,
                           sis2, alpha, beta, tstart, tcount, tcenter, scount, ptr, src,
                           skip_self, ksig, blocks, u, J)

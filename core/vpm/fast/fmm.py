@@ -20,11 +20,11 @@ import time
 import numpy as np
 
 from vortexhub.core.vpm import kernels
-from vortexhub.core.vpm._single import F32_MIN_SIGMA
+from vortexhub.core.vpm._single import F32_KERNELS, F32_MIN_SIGMA
 from vortexhub.core.vpm.fast._expansion import downward, m2l, upward
 from vortexhub.core.vpm.fast._l2p import l2p_all
 from vortexhub.core.vpm.fast._multiindex import tables
-from vortexhub.core.vpm.fast._nearfield import p2p, p2p_f32, source_blocks
+from vortexhub.core.vpm.fast._nearfield import p2p, source_blocks
 from vortexhub.core.vpm.fast._traverse import dual_traverse, to_csr
 from vortexhub.core.vpm.fast._tree import Octree
 from vortexhub.core.vpm.inputs import checked
@@ -73,7 +73,7 @@ def near_precision(kernel_id, accuracy, precision="auto", min_sigma=1.0):
     """
     if precision not in ("auto", "float32", "float64"):
         raise ValueError(f"precision must be 'auto', 'float32' or 'float64', got {precision!r}")
-    has_f32 = kernel_id in (kernels.GAUSSIAN_ERF, kernels.SINGULAR)
+    has_f32 = kernel_id in F32_KERNELS
     small = kernel_id != kernels.SINGULAR and float(min_sigma) < F32_MIN_SIGMA
     if precision == "float32" and small:
         raise ValueError(f"precision 'float32' needs core sizes >= {F32_MIN_SIGMA:g} m (1/σ⁵ "
@@ -252,9 +252,9 @@ def induced_velocity_gradient_fast(targets_x, src_x, src_gamma, src_sigma, kerne
             np.ascontiguousarray(s.x[:, 2]), np.ascontiguousarray(gs[:, 0]),
             np.ascontiguousarray(gs[:, 1]), np.ascontiguousarray(gs[:, 2]), s.sigma * s.sigma,
             1.0 / s.sigma, 1.0 / (s.sigma * s.sigma))
-    (p2p_f32 if near_prec == "float32" else p2p)(
-        kid, t.x, ts2, *cols, alpha, beta, t.leaves, t.start, t.count, t.center, s.start,
-        s.count, plan.near_ptr, plan.near_src, bool(skip_self), plan.ksig, blocks, u_s, j_s)
+    p2p(kid, t.x, ts2, *cols, alpha, beta, t.leaves, t.start, t.count, t.center, s.start,
+        s.count, plan.near_ptr, plan.near_src, bool(skip_self), plan.ksig, blocks,
+        near_prec == "float32", u_s, j_s)
     lap("p2p")
     out_u[t.order] += u_s
     out_J[t.order] += j_s.reshape(m, 3, 3)
