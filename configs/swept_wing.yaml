@@ -16,7 +16,11 @@ engine:
   state: {v_N: [49.7, 0.0, 0.0], euler_deg: [0.0, 4.2, 0.0]}
   vehicle: {include: vehicles/weber_wing.yaml}
   wake: {p_per_step: 1, overlap: 2.0, shed_starting: false}
-  vpm: {integrator: rk3, relaxation: pedrizzetti, evaluator: {mode: auto, accuracy: 1.0e-4}}
+  vpm:
+    integrator: rk3
+    relaxation: pedrizzetti
+    # auto: FMM above the measured crossover; precision auto = float32 FMM near field here
+    evaluator: {mode: auto, accuracy: 1.0e-4, precision: auto}
 plugins:
   monitor:
     use: monitors
