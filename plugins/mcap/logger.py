@@ -31,10 +31,10 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
+from vortexhub.adapters import mcap_codec as codec
 from vortexhub.core.bus.plugin import Observer, PluginSpec, Role, SetupContext, Snapshot
 from vortexhub.core.bus.signal import Signal
 from vortexhub.core.bus.status import Status
-from vortexhub.plugins.mcap import codec
 from vortexhub.plugins.mcap.foxglove import SCHEMAS
 
 TF_TOPIC = "/tf"

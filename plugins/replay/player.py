@@ -47,7 +47,7 @@ class ReplayConfig(BaseModel):
 
     @model_validator(mode="after")
     def _check_against_log(self) -> ReplayConfig:
-        from vortexhub.replay import ReplayError, open
+        from vortexhub.adapters.mcap_recording import ReplayError, open
 
         try:
             rec = open(self.file)
@@ -78,7 +78,7 @@ class ReplayPlugin(Plugin):
 
     def __init__(self, name: str = "replay", config: Any = None):
         super().__init__(name, config)
-        from vortexhub.replay import open
+        from vortexhub.adapters.mcap_recording import open
 
         self._rec = open(self.config.file)
         recorded = [s for s in self._rec.signals if not s.startswith(_BUS_OWNED)]

@@ -15,9 +15,9 @@ from mcap.stream_reader import StreamReader
 from pydantic import ValidationError
 
 import vortexhub.replay as replay
+from vortexhub.adapters import mcap_codec as codec
 from vortexhub.adapters.mcap import validate
 from vortexhub.core.bus import Bus, Plugin, PluginSpec, SetupContext, Signal, Status
-from vortexhub.plugins.mcap import codec
 from vortexhub.plugins.mcap.logger import McapLogger
 
 DT_NS = 1_000_000  # 1 ms

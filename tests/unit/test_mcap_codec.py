@@ -1,4 +1,4 @@
-"""JSON layouts and the viewer frame of the MCAP logger (vortexhub.plugins.mcap.codec).
+"""JSON layouts and the viewer frame of the MCAP logger (vortexhub.adapters.mcap_codec).
 
 References: the encodings must invert exactly (JSON floats are written with repr, which
 round-trips IEEE doubles); the viewer frame is checked against rotation matrices built by
@@ -14,7 +14,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from vortexhub.plugins.mcap import codec
+from vortexhub.adapters import mcap_codec as codec
 
 floats = st.floats(allow_nan=False, allow_infinity=False, width=64)
 
@@ -133,3 +133,13 @@ def test_fast_serializer_writes_what_json_dumps_writes(v, i):
         ref = json.dumps(codec.make_encoder(name, shape)(val), separators=(",", ":"),
                          allow_nan=False).encode()
         assert text == ref, name
+
+
+def test_health_messages_name_the_status_from_the_table_given():
+    names = {0: "OK", 3: "FAILED"}
+    assert codec.make_encoder("bus/health/x", (), status_names=names)(np.array(3)) == {
+        "value": 3, "status": "FAILED"}
+    assert codec.make_encoder("bus/health/x", (), status_names=names)(np.array(7)) == {
+        "value": 7, "status": "7"}  # a value the table does not name: its number
+    ser = codec.make_serializer("bus/health/x", (), "int64", status_names=names)
+    assert ser(np.array(0)) == b'{"value":0,"status":"OK"}'

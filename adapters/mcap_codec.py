@@ -1,4 +1,7 @@
-"""How bus values become MCAP messages and back: JSON layouts, Foxglove schemas, viewer frame.
+"""How signal values become MCAP messages and back: JSON layouts, schemas, the viewer frame.
+
+Plain values only (a signal's name, shape, dtype and frame, a status-name table): this module
+knows nothing of the bus, so the logger plugin writes and the replay reader reads with it.
 
 Signal channels (topic ``/`` + signal name, message encoding ``json``, schema ``jsonschema``):
 
@@ -31,6 +34,7 @@ from __future__ import annotations
 import base64
 import math
 import re
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -108,19 +112,20 @@ def _tolist(arr: np.ndarray) -> Any:
     return out
 
 
-def make_encoder(name: str, shape: tuple[int, ...], frame: str | None = None):
-    """Return ``encode(value) -> dict`` for one signal (the layout is fixed per signal)."""
+def make_encoder(name: str, shape: tuple[int, ...], frame: str | None = None,
+                 status_names: Mapping[int, str] | None = None):
+    """Return ``encode(value) -> dict`` for one signal (the layout is fixed per signal).
+
+    ``status_names`` maps a health value to its name (``{3: "FAILED"}``, from the bus's
+    ``Status``); a value it does not name is written as its number.
+    """
     layout = layout_of(name, shape, frame)
     if layout == "health":
-        from vortexhub.core.bus.status import Status
+        names = status_names or {}
 
         def enc_health(v):
             i = int(v)
-            try:
-                status = Status(i).name
-            except ValueError:
-                status = str(i)
-            return {"value": i, "status": status}
+            return {"value": i, "status": names.get(i, str(i))}
         return enc_health
     if layout == "value":
         return lambda v: {"value": _tolist(np.asarray(v))}
@@ -141,7 +146,8 @@ def _number_text(kind: str):
     return lambda x: repr(float(x)) if math.isfinite(x) else "null"
 
 
-def make_serializer(name: str, shape: tuple[int, ...], dtype: str, frame: str | None = None):
+def make_serializer(name: str, shape: tuple[int, ...], dtype: str, frame: str | None = None,
+                    status_names: Mapping[int, str] | None = None):
     """Return ``serialize(value) -> bytes``: the encoder's message as compact JSON.
 
     Scalars, named vectors and health statuses are formatted directly (several times faster
@@ -152,7 +158,7 @@ def make_serializer(name: str, shape: tuple[int, ...], dtype: str, frame: str | 
 
     layout = layout_of(name, shape, frame)
     num = _number_text(np.dtype(dtype).kind)
-    enc = make_encoder(name, shape, frame)
+    enc = make_encoder(name, shape, frame, status_names)
     if layout == "value":
         return lambda v: ('{"value":' + num(np.asarray(v).item()) + "}").encode()
     if layout == "health":
