@@ -3,17 +3,17 @@
 JSBSim integrates the rigid-body equations of motion; the loads come from outside (the aero
 engine) through ``<external_reactions>``. The wrapper
 
-- writes a minimal aircraft definition to a temporary folder: ``<metrics>``, ``<mass_balance>``
-  from our mass, CG and inertia, no aerodynamics, no propulsion, optional ground contacts, one
-  external force and one external moment in body axes (``BODY`` frame) applied at the body
-  reference point (the origin of ``B``), whose components are properties we write;
-- sets the initial conditions (position, attitude, body or NED velocity, body rates);
-- steps without lag (below); reads the state back in SI and our frames;
+- writes the aircraft definition of ``vortexhub.adapters.jsbsim_aircraft`` (mass, CG, inertia,
+  optional ground contacts, one external force and moment in body axes at the body reference
+  point) to a temporary folder;
+- sets the initial conditions (``jsbsim_state.InitialState``: position, attitude, body or NED
+  velocity, body rates);
+- steps without lag (below); reads the state back in SI and our frames (``jsbsim_state.State``);
 - validates every property name once, at setup, against JSBSim's own catalogue (a write to a
   misspelt property would silently create a new one), and keeps the nodes for the hot path.
 
-Units: SI outside, slug / ft / lbf / inch inside JSBSim. Every conversion factor is defined in
-the block ``Units`` below and nowhere else.
+Units: SI outside, slug / ft / lbf / inch inside JSBSim; every conversion factor is defined in
+``jsbsim_aircraft.Units`` and nowhere else.
 
 Frames (docs/design.md §4): ``N`` is the local North-East-Down frame of the start point, fixed
 to the Earth; ``B`` is x forward, y right, z down, origin at the body reference point. JSBSim's
@@ -60,49 +60,29 @@ from pathlib import Path
 
 import numpy as np
 
+from vortexhub.adapters.jsbsim_aircraft import RigidBody, Units, aircraft_xml
+from vortexhub.adapters.jsbsim_state import (
+    InitialState,
+    State,
+    _cross,
+    _euler_from_dcm,
+    _quat_from_dcm,
+)
 from vortexhub.core.kinematics.frames import dcm_from_euler
 
 __all__ = [
     "INTEGRATORS",
-    "GroundContact",
-    "InitialState",
     "Integrators",
     "JSBSimBody",
     "JSBSimError",
-    "RigidBody",
-    "State",
-    "Units",
-    "aircraft_xml",
 ]
 
 log = logging.getLogger("vortexhub.adapters.jsbsim")
 
 
-class Units:
-    """The one place where SI meets JSBSim's English units (exact definitions)."""
-
-    M_PER_FT = 0.3048
-    M_PER_IN = 0.0254
-    KG_PER_LB = 0.45359237
-    G0 = 9.80665  # standard gravity [m/s^2], defines the pound-force
-    N_PER_LBF = KG_PER_LB * G0
-    KG_PER_SLUG = N_PER_LBF / M_PER_FT  # 1 slug = 1 lbf s^2 / ft
-    KGM2_PER_SLUGFT2 = KG_PER_SLUG * M_PER_FT**2
-    NM_PER_LBFFT = N_PER_LBF * M_PER_FT
-    KGM3_PER_SLUGFT3 = KG_PER_SLUG / M_PER_FT**3
-    N_PER_M_PER_LBF_PER_FT = N_PER_LBF / M_PER_FT
-    # JSBSim turns a weight [lbf] into a mass [slug] with its own rounded constant.
-    JSBSIM_SLUG_TO_LB = 32.174049
-
-
 INTEGRATORS = {"none": 0, "euler": 1, "trapezoidal": 2, "ab2": 3, "ab3": 4, "ab4": 5,
                "buss1": 6, "buss2": 7, "local_linearization": 8, "ab5": 9}
 _ROTATIONAL_ONLY = {"buss1", "buss2", "local_linearization"}
-
-# The flat, non-rotating Earth: a sphere of radius 1e9 ft (48 Earth radii), no rotation, no J2,
-# GM chosen for standard gravity at sea level. g varies by 2 h / R = 6.6e-7 per km of altitude;
-# the ECEF coordinates keep 1.2e-7 ft resolution; the local vertical turns by 3.3e-6 rad per km.
-FLAT_RADIUS_FT = 1.0e9
 
 
 class JSBSimError(RuntimeError):
@@ -142,280 +122,11 @@ class Integrators:
         return out
 
 
-@dataclass(frozen=True)
-class GroundContact:
-    """A BOGEY contact point of JSBSim's ground reactions.
-
-    Attributes
-    ----------
-    position_B : tuple of 3 float
-        Contact point in B relative to the reference point [m].
-    spring : float
-        Spring coefficient [N/m].
-    damping : float
-        Damping coefficient [N s/m].
-    static_friction, dynamic_friction : float
-        Friction coefficients [1].
-    """
-
-    position_B: tuple[float, float, float]
-    spring: float
-    damping: float
-    static_friction: float = 0.8
-    dynamic_friction: float = 0.5
-
-
-@dataclass(frozen=True)
-class RigidBody:
-    """What the generated aircraft definition is made of (SI).
-
-    Attributes
-    ----------
-    mass : float
-        Total mass [kg].
-    inertia_B : (3, 3) array_like
-        Inertia tensor about the CG in body axes [kg m^2]: ``J = ∫ (|r|^2 1 - r r^T) dm``, so the
-        off-diagonal elements are minus the products of inertia (``J_xz = -∫ x z dm``).
-    cg_B : tuple of 3 float
-        CG relative to the body reference point, in B [m].
-    ground_contacts : tuple of GroundContact
-        Optional contact points.
-    name : str
-        Model name (the file stem).
-    """
-
-    mass: float
-    inertia_B: tuple
-    cg_B: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    ground_contacts: tuple[GroundContact, ...] = ()
-    name: str = "vortexhub_body"
-
-    def __post_init__(self) -> None:
-        J = np.asarray(self.inertia_B, dtype=float)
-        if J.shape != (3, 3):
-            raise ValueError(f"inertia_B: expected a 3x3 tensor, got shape {J.shape}")
-        if not (math.isfinite(self.mass) and self.mass > 0):
-            raise ValueError(f"mass: expected a positive mass [kg], got {self.mass}")
-        if not np.allclose(J, J.T, rtol=1e-12, atol=0.0):
-            raise ValueError("inertia_B: the tensor is not symmetric")
-        if np.linalg.eigvalsh(J).min() <= 0:
-            raise ValueError("inertia_B: the tensor is not positive definite")
-
-
-def _structural_in(p_B) -> tuple[float, float, float]:
-    """A point of B [m] in JSBSim's structural frame (x aft, y right, z up) [in]."""
-    x, y, z = (float(v) for v in p_B)
-    return (-x / Units.M_PER_IN, y / Units.M_PER_IN, -z / Units.M_PER_IN)
-
-
-def _loc(tag: str, p_B, name: str | None = None) -> str:
-    x, y, z = _structural_in(p_B)
-    attr = f' name="{name}"' if name else ""
-    return (f'<{tag}{attr} unit="IN"><x>{x!r}</x><y>{y!r}</y><z>{z!r}</z></{tag}>')
-
-
-def aircraft_xml(body: RigidBody, earth: str) -> str:
-    """The JSBSim aircraft definition of ``body`` (English units, written here only).
-
-    Parameters
-    ----------
-    body : RigidBody
-    earth : {'flat', 'wgs84'}
-        ``flat`` adds a ``<planet>`` element: a non-rotating sphere of radius
-        :data:`FLAT_RADIUS_FT` with standard gravity at sea level; ``wgs84`` keeps JSBSim's
-        rotating WGS84 Earth with J2 gravity.
-    """
-    J = [[float(v) for v in row] for row in
-         np.asarray(body.inertia_B, dtype=float) / Units.KGM2_PER_SLUGFT2]
-    # JSBSim's default convention (negated_crossproduct_inertia="true") reads ixy, ixz, iyz and
-    # builds J_B = [[ixx, -ixy, ixz], [-ixy, iyy, -iyz], [ixz, -iyz, izz]] in body axes.
-    ixx, iyy, izz = J[0][0], J[1][1], J[2][2]
-    ixy, ixz, iyz = -J[0][1], J[0][2], -J[1][2]
-    weight_lb = body.mass / Units.KG_PER_SLUG * Units.JSBSIM_SLUG_TO_LB
-    planet = ""
-    if earth == "flat":
-        gm = Units.G0 / Units.M_PER_FT * FLAT_RADIUS_FT**2
-        planet = (f'<planet name="flat-nonrotating">'
-                  f'<semimajor_axis unit="FT">{FLAT_RADIUS_FT!r}</semimajor_axis>'
-                  f'<semiminor_axis unit="FT">{FLAT_RADIUS_FT!r}</semiminor_axis>'
-                  f'<rotation_rate unit="RAD/SEC">0.0</rotation_rate>'
-                  f'<GM unit="FT3/SEC2">{gm!r}</GM><J2>0.0</J2></planet>')
-    elif earth != "wgs84":
-        raise ValueError(f"earth = {earth!r}: expected 'flat' or 'wgs84'")
-    contacts = []
-    for i, c in enumerate(body.ground_contacts):
-        contacts.append(
-            f'<contact type="BOGEY" name="contact{i}">{_loc("location", c.position_B)}'
-            f"<static_friction>{c.static_friction!r}</static_friction>"
-            f"<dynamic_friction>{c.dynamic_friction!r}</dynamic_friction>"
-            f"<rolling_friction>0.0</rolling_friction>"
-            f'<spring_coeff unit="LBS/FT">{c.spring / Units.N_PER_M_PER_LBF_PER_FT!r}'
-            f"</spring_coeff>"
-            f'<damping_coeff unit="LBS/FT/SEC">{c.damping / Units.N_PER_M_PER_LBF_PER_FT!r}'
-            f"</damping_coeff><max_steer unit=\"DEG\">0.0</max_steer>"
-            f"<brake_group>NONE</brake_group><retractable>0</retractable></contact>")
-    origin = (0.0, 0.0, 0.0)
-    return f"""<?xml version="1.0"?>
-<fdm_config name="{body.name}" version="2.0" release="ALPHA">
- <fileheader><author>vortexhub</author><description>rigid body driven by external loads
- </description></fileheader>
- {planet}
- <metrics>
-  <wingarea unit="FT2">1.0</wingarea><wingspan unit="FT">1.0</wingspan>
-  <chord unit="FT">1.0</chord>
-  {_loc("location", origin, "AERORP")}
-  {_loc("location", origin, "EYEPOINT")}
-  {_loc("location", origin, "VRP")}
- </metrics>
- <mass_balance>
-  <ixx unit="SLUG*FT2">{ixx!r}</ixx><iyy unit="SLUG*FT2">{iyy!r}</iyy>
-  <izz unit="SLUG*FT2">{izz!r}</izz><ixy unit="SLUG*FT2">{ixy!r}</ixy>
-  <ixz unit="SLUG*FT2">{ixz!r}</ixz><iyz unit="SLUG*FT2">{iyz!r}</iyz>
-  <emptywt unit="LBS">{weight_lb!r}</emptywt>
-  {_loc("location", body.cg_B, "CG")}
- </mass_balance>
- <ground_reactions>{"".join(contacts)}</ground_reactions>
- <propulsion/>
- <external_reactions>
-  <force name="vh_force" frame="BODY" unit="LBS">
-   {_loc("location", origin)}
-   <direction><x>1</x><y>0</y><z>0</z></direction>
-  </force>
-  <moment name="vh_moment" frame="BODY" unit="LBSFT">
-   <direction><x>1</x><y>0</y><z>0</z></direction>
-  </moment>
- </external_reactions>
- <aerodynamics>
-  <axis name="DRAG"/><axis name="SIDE"/><axis name="LIFT"/>
-  <axis name="ROLL"/><axis name="PITCH"/><axis name="YAW"/>
- </aerodynamics>
-</fdm_config>
-"""
-
-
 def _array(getter) -> np.ndarray:
     """A 3x3 matrix from a JSBSim getter, which builds a ``numpy.matrix`` (deprecated)."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", PendingDeprecationWarning)
         return np.array(getter(), dtype=float)
-
-
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """a x b for two 3-vectors (cheaper than ``numpy.cross`` on the hot path)."""
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-                     a[0] * b[1] - a[1] * b[0]])
-
-
-def _quat_from_dcm(c: list) -> np.ndarray:
-    """Scalar-first unit quaternion (w >= 0) of one DCM given as nested lists (Shepperd).
-
-    Same convention as :func:`vortexhub.core.kinematics.frames.quat_from_dcm` (checked by the
-    tests); written out for one matrix because it runs every step.
-    """
-    tr = c[0][0] + c[1][1] + c[2][2]
-    if tr >= c[0][0] and tr >= c[1][1] and tr >= c[2][2]:
-        s = 2.0 * math.sqrt(1.0 + tr)
-        q = [0.25 * s, (c[2][1] - c[1][2]) / s, (c[0][2] - c[2][0]) / s, (c[1][0] - c[0][1]) / s]
-    elif c[0][0] >= c[1][1] and c[0][0] >= c[2][2]:
-        s = 2.0 * math.sqrt(1.0 + c[0][0] - c[1][1] - c[2][2])
-        q = [(c[2][1] - c[1][2]) / s, 0.25 * s, (c[0][1] + c[1][0]) / s, (c[0][2] + c[2][0]) / s]
-    elif c[1][1] >= c[2][2]:
-        s = 2.0 * math.sqrt(1.0 - c[0][0] + c[1][1] - c[2][2])
-        q = [(c[0][2] - c[2][0]) / s, (c[0][1] + c[1][0]) / s, 0.25 * s, (c[1][2] + c[2][1]) / s]
-    else:
-        s = 2.0 * math.sqrt(1.0 - c[0][0] - c[1][1] + c[2][2])
-        q = [(c[1][0] - c[0][1]) / s, (c[0][2] + c[2][0]) / s, (c[1][2] + c[2][1]) / s, 0.25 * s]
-    n = math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
-    if q[0] < 0.0:
-        n = -n
-    return np.array(q) / n
-
-
-def _euler_from_dcm(c: list) -> np.ndarray:
-    """3-2-1 angles of one DCM (as :func:`vortexhub.core.kinematics.frames.euler_from_dcm`)."""
-    s_theta = min(1.0, max(-1.0, -c[2][0]))
-    if abs(s_theta) > 1.0 - 1e-12:
-        return np.array([0.0, math.asin(s_theta), math.atan2(-c[0][1], c[1][1])])
-    return np.array([math.atan2(c[2][1], c[2][2]), math.asin(s_theta),
-                     math.atan2(c[1][0], c[0][0])])
-
-
-@dataclass(frozen=True)
-class InitialState:
-    """Initial conditions (SI, our frames).
-
-    Attributes
-    ----------
-    altitude : float
-        Altitude of the CG above sea level [m].
-    latitude, longitude : float
-        Geodetic latitude and longitude of the start point [rad] (round Earth only; the flat
-        Earth starts at 0, 0).
-    euler : tuple of 3 float
-        Roll, pitch, yaw (3-2-1) of B relative to N [rad].
-    v_B, v_N : tuple of 3 float, optional
-        Velocity of the CG relative to the ground, in B or in N [m/s]; give at most one.
-    omega_B : tuple of 3 float
-        Body rates relative to N [rad/s].
-    """
-
-    altitude: float = 1000.0
-    latitude: float = 0.0
-    longitude: float = 0.0
-    euler: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    v_B: tuple[float, float, float] | None = None
-    v_N: tuple[float, float, float] | None = None
-    omega_B: tuple[float, float, float] = (0.0, 0.0, 0.0)
-
-    def __post_init__(self) -> None:
-        if self.v_B is not None and self.v_N is not None:
-            raise ValueError("initial state: give v_B or v_N, not both")
-
-
-@dataclass
-class State:
-    """The vehicle state in SI and our frames (see the module docstring).
-
-    Attributes
-    ----------
-    t : float
-        JSBSim's simulation time [s].
-    position_N, v_N : numpy.ndarray (3,)
-        Reference point relative to the start point [m]; its velocity [m/s], in N.
-    v_B : numpy.ndarray (3,)
-        Velocity of the CG relative to the ground, in B [m/s].
-    q_NB : numpy.ndarray (4,)
-        Attitude quaternion, scalar first, rotating B vectors into N.
-    euler : numpy.ndarray (3,)
-        Roll, pitch, yaw (3-2-1) [rad].
-    omega_B : numpy.ndarray (3,)
-        Body rates relative to N [rad/s].
-    altitude : float
-        Altitude of the reference point above sea level [m].
-    airspeed, alpha, beta : float
-        True airspeed [m/s], angle of attack and sideslip [rad] (JSBSim's).
-    gamma : float
-        Flight-path angle, positive climbing, from ``v_N`` [rad].
-    rho : float
-        Standard-atmosphere density at the CG [kg/m^3].
-    g : float
-        Gravitational acceleration at the CG [m/s^2].
-    """
-
-    t: float
-    position_N: np.ndarray
-    v_N: np.ndarray
-    v_B: np.ndarray
-    q_NB: np.ndarray
-    euler: np.ndarray
-    omega_B: np.ndarray
-    altitude: float
-    airspeed: float
-    alpha: float
-    beta: float
-    gamma: float
-    rho: float
-    g: float
 
 
 class _CaptureLogger:

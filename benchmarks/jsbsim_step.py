@@ -12,7 +12,9 @@ import time
 
 import numpy as np
 
-from vortexhub.adapters.jsbsim import InitialState, JSBSimBody, RigidBody
+from vortexhub.adapters.jsbsim import JSBSimBody
+from vortexhub.adapters.jsbsim_aircraft import RigidBody
+from vortexhub.adapters.jsbsim_state import InitialState
 from vortexhub.core.bus import SetupContext
 from vortexhub.plugins.jsbsim.plugin import JSBSimPlugin
 

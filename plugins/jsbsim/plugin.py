@@ -76,12 +76,8 @@ class JSBSimPlugin(Plugin):
 
     # ----------------------------------------------------------------------------- lifecycle
     def setup(self, ctx: SetupContext) -> None:
-        from vortexhub.adapters.jsbsim import (
-            GroundContact,
-            Integrators,
-            JSBSimBody,
-            RigidBody,
-        )
+        from vortexhub.adapters.jsbsim import Integrators, JSBSimBody
+        from vortexhub.adapters.jsbsim_aircraft import GroundContact, RigidBody
 
         c = self.config
         mass = self._mass(ctx)
@@ -115,7 +111,7 @@ class JSBSimPlugin(Plugin):
                          "with a mass block in the engine")
 
     def initialize(self, t_ns: int) -> None:
-        from vortexhub.adapters.jsbsim import InitialState
+        from vortexhub.adapters.jsbsim_state import InitialState
 
         ic = self.config.initial
         euler, v_B, v_N = ic.resolved()

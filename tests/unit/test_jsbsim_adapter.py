@@ -11,17 +11,9 @@ import math
 import numpy as np
 import pytest
 
-from vortexhub.adapters.jsbsim import (
-    GroundContact,
-    InitialState,
-    Integrators,
-    JSBSimBody,
-    JSBSimError,
-    RigidBody,
-    Units,
-    _euler_from_dcm,
-    _quat_from_dcm,
-)
+from vortexhub.adapters.jsbsim import Integrators, JSBSimBody, JSBSimError
+from vortexhub.adapters.jsbsim_aircraft import GroundContact, RigidBody, Units
+from vortexhub.adapters.jsbsim_state import InitialState, _euler_from_dcm, _quat_from_dcm
 from vortexhub.core.kinematics.frames import dcm_from_euler, euler_from_dcm, quat_from_dcm
 
 J_FULL = np.array([[2.0, -0.1, -0.3], [-0.1, 3.0, -0.05], [-0.3, -0.05, 4.0]])

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from pydantic import ValidationError
 
-from vortexhub.adapters.jsbsim import FLAT_RADIUS_FT, Units
+from vortexhub.adapters.jsbsim_aircraft import FLAT_RADIUS_FT, Units
 from vortexhub.core.bus import Bus, Plugin, PluginSpec, Signal, Status
 from vortexhub.core.bus.harness import Recorder, drive
 from vortexhub.core.bus.time import to_ns
