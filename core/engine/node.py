@@ -1,6 +1,6 @@
 """The aero engine node on the bus: one FLOWUnsteady step per tick.
 
-Step order (DESIGN.md section 5); the VPM-only mode (no vehicle) runs step 7 only:
+Step order (docs/design.md §5); the VPM-only mode (no vehicle) runs step 7 only:
 
 1. move the geometry to the vehicle state; tilt the tilting systems; rotate the rotors
 2. kinematic velocity of every control point from its displacement over the step

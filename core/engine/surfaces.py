@@ -1,6 +1,6 @@
 """Lifting surfaces coupled to the particle wake: steps 1-6 and the embedding of step 7.
 
-One call of :meth:`SurfaceCoupling.solve` at t_k (DESIGN.md §5):
+One call of :meth:`SurfaceCoupling.solve` at t_k (docs/design.md §5):
 
 1. place the surfaces at the vehicle state, tilting systems at their angles;
 2. kinematic velocity of control points, bound-segment midpoints and trailing-edge nodes from

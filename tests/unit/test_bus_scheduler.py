@@ -1,4 +1,4 @@
-"""The bus master: ordering, cycles, delays, multi-rate, failures (DESIGN.md section 3)."""
+"""The bus master: ordering, cycles, delays, multi-rate, failures (docs/design.md §2)."""
 
 import numpy as np
 import pytest
