@@ -8,7 +8,7 @@ sigma ~ 1.3 spacing, Gaussian-erf kernel, targets = the particles):
   error sample (``--sample`` targets x N sources) and extrapolated to N targets (x N/sample,
   i.e. O(N^2) from the rate measured at that N);
 - fast: ``induced_velocity_gradient_fast`` (best of ``--repeat``), its stage times and peak RSS;
-- reference: ``fmm3d_reference.induced_velocity_gradient_fmm3d`` (fmmdpy single core + numba
+- reference: ``fmm3d_reference.induced_velocity_gradient_fmm3d`` (fmm3dpy single core + numba
   near correction), and the ratio fast / reference;
 - relative L2 errors of u and grad u of both against the direct sum on the sample;
 - the crossover N between direct and fast (measured at several N).
@@ -26,11 +26,11 @@ import threading
 import time
 
 import numpy as np
+from fmm3d_reference import induced_velocity_gradient_fmm3d  # benchmarks/, beside this script
 
 from vortexhub.core.vpm.direct import induced_velocity_gradient as direct
 from vortexhub.core.vpm.fast import fmm_settings, induced_velocity_gradient_fast, measure_crossover
 from vortexhub.core.vpm.fast.clouds import wake_cloud
-from vortexhub.core.vpm.fast.fmm3d_reference import induced_velocity_gradient_fmm3d
 from vortexhub.core.vpm.kernels import GAUSSIAN_ERF
 
 

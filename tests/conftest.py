@@ -1,8 +1,19 @@
-"""Fixtures shared by several test folders."""
+"""Fixtures shared by several test folders; ``benchmarks/`` on ``sys.path`` for its helpers.
+
+``benchmarks/fmm3d_reference.py`` (the fmm3dpy-based reference evaluator) lives outside the
+package so that nothing in ``vortexhub`` imports ``fmm3dpy``; tests import it by module name.
+"""
+
+import sys
+from pathlib import Path
 
 import pytest
 
 from vortexhub.plugins.fmu import build
+
+BENCHMARKS = Path(__file__).resolve().parents[1] / "benchmarks"
+if str(BENCHMARKS) not in sys.path:
+    sys.path.append(str(BENCHMARKS))
 
 
 @pytest.fixture(scope="session")

@@ -181,7 +181,7 @@ def test_velocity_only_wrapper():
 
 def test_fmm3d_reference_agrees():
     pytest.importorskip("fmm3dpy")
-    from vortexhub.core.vpm.fast.fmm3d_reference import induced_velocity_gradient_fmm3d
+    from fmm3d_reference import induced_velocity_gradient_fmm3d  # benchmarks/ (tests/conftest.py)
 
     x, g, s = wake_cloud(3000, seed=12)
     ud, Jd = direct(x, x, g, s, ERF)

@@ -7,6 +7,10 @@ singular pair and adding the regularised one, with ``vortexhub.core.vpm.kernels.
 close pairs are found with a uniform cell grid (cell = the correction radius), independently of
 the octree of :mod:`vortexhub.core.vpm.fast.fmm`. Used by ``benchmarks/vpm_fast.py`` as the
 baseline to beat and by the tests as an independent check. The PyPI wheel runs on one core.
+
+A benchmark and test helper, outside the package (``fmm3dpy`` is a test/dev extra, never a
+runtime dependency): scripts in ``benchmarks/`` import it as ``fmm3d_reference`` (their folder
+is on ``sys.path``), and ``tests/conftest.py`` appends ``benchmarks/`` to ``sys.path``.
 """
 
 import numpy as np
