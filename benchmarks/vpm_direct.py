@@ -34,6 +34,7 @@ import time
 import numpy as np
 
 from vortexhub.core.vpm import direct
+from vortexhub.core.vpm.fast import fmm
 from vortexhub.core.vpm.kernels import KERNEL_IDS
 
 FLOPS = {"gaussian_erf": (170, 136), "singular": (56, 28), "winckelmans": (69, 34),
@@ -59,12 +60,7 @@ def main(argv=None):
     args = p.parse_args(argv)
     kid = KERNEL_IDS[args.kernel]
     f_uj, f_u = FLOPS[args.kernel]
-    try:
-        from vortexhub.core.vpm.fast import fmm as fast
-    except ImportError:
-        fast = None
-    if args.no_fast:
-        fast = None
+    fast = None if args.no_fast else fmm
     rng = np.random.default_rng(0)
     x0 = rng.random((100, 3))
     direct.induced_velocity_gradient(x0, x0, x0, np.full(100, 0.02), kid)  # compile
