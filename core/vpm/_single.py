@@ -199,7 +199,7 @@ def row_erf_f32(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, 
 
     The arrays are sliced to ``j0:j1`` and the loop runs from 0: with a loop index that LLVM
     cannot prove non-negative, numba's negative-index wraparound turns every load into a
-    scalar gather (measured 2x slower).
+    scalar gather (docs/theory_fast.md).
     """
     a = (ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO)
     rx, ry, rz, rgx, rgy, rgz = rx[j0:j1], ry[j0:j1], rz[j0:j1], rgx[j0:j1], rgy[j0:j1], rgz[j0:j1]

@@ -15,23 +15,17 @@ Implementation: numba ``parallel=True`` (prange over targets), ``fastmath=True``
 inputs are copied once into structure-of-arrays columns so that the inner loop over sources is
 unit-stride and vectorises (the kernel functions are branch-free polynomial code). One loop is
 compiled per (kernel, core rule, u or u + ∇u) with these as compile-time constants (a runtime
-kernel switch inside the loop stops LLVM from vectorising it: 3x slower), on first use, and
-cached on disk.
+kernel switch inside the loop stops LLVM from vectorising it), on first use, and cached on disk.
 
-Vector width (measured on this CPU, AMD EPYC znver1: AVX2, no AVX-512, two 128-bit FMA pipes
-per core): LLVM's default 256-bit vectors are kept. Tried through
-``llvmlite.binding.set_option("", ...)`` before compiling: ``-force-vector-width=8`` (8-wide
-vectors legalised to 2 x 256 bit, the "512-bit" setting of issue 4) and
-``-force-vector-interleave=2`` made the gaussian_erf u + ∇u loop 10 % and 40 % slower (the 15
-accumulators already exceed the 16 ymm registers); ``NUMBA_CPU_FEATURES`` cannot enable AVX-512
-on a CPU without it. Measured (benchmarks/vpm_direct.py, CPU time of both cores): gaussian_erf
-u + ∇u 0.11 G pairs/s = 17 GFLOP/s at 170 flops/pair, about half of the 32 GFLOP/s peak;
-singular 0.29 G pairs/s. See docs/theory_vpm.md §3 for the roofline.
+Vector width: LLVM's default (256-bit vectors on AVX2) is kept; forcing wider or interleaved
+vectors does not help a loop whose 15 accumulators already fill the 16 ymm registers. The pair
+rates, the roofline and the options tried: docs/theory_vpm.md §3 (``benchmarks/vpm_direct.py``
+prints the rates).
 
 ``precision="float32"`` (Gaussian-erf and singular kernels): the rows of
 ``vortexhub.core.vpm._single`` over sources stored as float32 offsets from the centre of a
-block of 128 Morton-ordered targets; 0.27 G pairs/s for gaussian_erf u + ∇u (44 GFLOP/s of the
-64 float32 peak), relative L2 error ~1e-6 against float64 (docs/theory_fast.md).
+block of 128 Morton-ordered targets; relative L2 error ~1e-6 against float64
+(docs/theory_fast.md).
 """
 
 import numpy as np

@@ -144,7 +144,7 @@ def _taylor_row(out, a0, a1, a2, a3, a4, a5, r0, r1, r2, inv, c1, c2, nb):
 @njit(cache=True, inline="always", fastmath=True)
 def _dot3(a, m0, m1, m2, nb):
     """(a . m0, a . m1, a . m2) over the first nb lanes: sums in registers, no store traffic
-    (an axpy into accumulator rows, the former form, was bound by their loads and stores)."""
+    (an axpy into accumulator rows is bound by their loads and stores)."""
     d0 = 0.0
     d1 = 0.0
     d2 = 0.0

@@ -3,8 +3,8 @@
 The targets of a leaf are handled together, as lanes: their monomials W[t, lane] of the offsets
 from the leaf centre are built row by row, and every row of the gradient and Hessian tables is
 then one unit-stride (vectorised) multiply-add over the lanes, with the table coefficient times
-the leaf's local coefficient as a scalar. (A target at a time, the same tables ran as scalar
-code: 0.86 s at 1M targets, p = 6.)
+the leaf's local coefficient as a scalar (a target at a time, the same tables run as scalar
+code; the timings are in docs/theory_fast.md).
 """
 
 import numpy as np

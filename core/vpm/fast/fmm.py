@@ -42,9 +42,8 @@ _SETTINGS = (
     (1e-6, 11, 0.35),
     (1e-7, 12, 0.3),
 )
-# leaf size: with the float32 near field 96 measured fastest at 1M (13.8 s vs 14.4 s at 64 and
-# 15.5 s at 128; with the later M2L/L2P changes 10.5-11.1 s vs 11.8 s at 64) and as fast as 64
-# at 100k and 300k (wake cloud, accuracy 1e-3, 2026-12-13)
+# leaf size: the fastest with the float32 near field on the wake cloud at accuracy 1e-3 (at 1M;
+# as fast as 64 at 100k and 300k); the timings are in docs/theory_fast.md
 LEAF_SIZE = 96
 # float32 near-field rows add a relative L2 error of ~1e-6 (measured, docs/theory_fast.md):
 # used automatically from this accuracy up, where they cost at most 1 % of the error budget.
