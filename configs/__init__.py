@@ -1,1 +1,1 @@
-"""vortexhub."""
+"""Packaged scenario files (``vortexhub run NAME`` looks here): YAML and data, no code."""
