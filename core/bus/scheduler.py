@@ -52,6 +52,8 @@ from typing import Any
 
 import numpy as np
 
+from vortexhub.core.bus.checkpoint import FORMAT_VERSION as CHECKPOINT_FORMAT
+from vortexhub.core.bus.checkpoint import CheckpointError, mismatch
 from vortexhub.core.bus.graph import Connection, Wiring, resolve
 from vortexhub.core.bus.plugin import Observer, Plugin, PluginSpec, Role, SetupContext, Snapshot
 from vortexhub.core.bus.signal import Signal
@@ -323,22 +325,110 @@ class Bus:
         self._set_up = []
 
     # ------------------------------------------------------------------ checkpoints
+    def checkpoint_problems(self) -> list[str]:
+        """Participants whose class has no ``checkpoint()`` (empty: a checkpoint may work).
+
+        A static check for a front end to refuse ``--checkpoint-every`` before the run; a
+        plugin may still refuse at ``checkpoint()`` time (an FMU without
+        ``canGetAndSetFMUstate``): ``checkpoint()`` right after ``start()`` checks it all.
+        """
+        assert self.wiring is not None, "call build() first"
+        return [f"plugin '{n}' ({type(p).__name__}) does not support checkpoints"
+                for n, p in self.plugins.items() if self.specs[n].role == Role.PARTICIPANT
+                and type(p).checkpoint is Plugin.checkpoint]
+
     def checkpoint(self) -> dict:
-        """The bus state between ticks: tick, values, delay lines, every plugin's checkpoint."""
-        return {"tick": self.tick, "values": dict(self.values),
-                "delay": {k: list(v) for k, v in self._delay_lines.items()},
-                "plugins": {n: p.checkpoint() for n, p in self.plugins.items()
-                            if self.specs[n].role == Role.PARTICIPANT}}
+        """The whole run's state between ticks, as plain picklable data (copies).
+
+        Take it after ``step()`` (or in ``run``'s ``progress`` callback): it holds the next
+        tick, every value, the delay lines, statuses and errors, the state of every participant
+        and of every observer that supports it (the others, such as the MCAP logger and the
+        VTK writer, are listed under ``"skipped"`` and start afresh on restore), the case
+        and the base step. Nothing changes in the bus. ``core.bus.checkpoint.save_checkpoint``
+        writes it to a file with the scenario's resolved config.
+
+        Raises
+        ------
+        CheckpointError
+            Naming every participant that cannot give its state (before anything is lost).
+        """
+        assert getattr(self, "_ordered", None) is not None, "call start() first"
+        problems = self.checkpoint_problems()
+        parts: dict[str, Any] = {}
+        obs: dict[str, Any] = {}
+        skipped: list[str] = []
+        static = {n for n, p in self.plugins.items() if type(p).checkpoint is Plugin.checkpoint}
+        for name in self._ordered:
+            participant = self.specs[name].role == Role.PARTICIPANT
+            if participant and name in static:
+                continue
+            try:
+                st = self.plugins[name].checkpoint()
+            except NotImplementedError as exc:
+                if participant:
+                    problems.append(f"plugin '{name}' ({type(self.plugins[name]).__name__}): "
+                                    f"{exc}")
+                else:
+                    skipped.append(name)
+                continue
+            (parts if participant else obs)[name] = st
+        if problems:
+            raise CheckpointError(problems, "this run cannot be checkpointed")
+        return {
+            "format": CHECKPOINT_FORMAT, "tick": self.tick, "dt_ns": self.dt_ns,
+            "steps": self.steps, "case": self.case,
+            "values": {k: np.array(v) for k, v in self.values.items()},
+            "delay": {k: [np.array(x) for x in line] for k, line in self._delay_lines.items()},
+            "status": {n: int(st) for n, st in self.status.items()},
+            "messages": dict(self.messages), "disabled": sorted(self._disabled),
+            "errors": [(e.plugin, e.method, e.tick, e.t_ns, f"{type(e.cause).__name__}: "
+                        f"{e.cause}") for e in self.errors],
+            "plugins": parts, "observers": obs, "skipped": skipped,
+        }
 
     def restore(self, state: dict) -> None:
-        """Restore a state returned by ``checkpoint``."""
-        self.tick = state["tick"]
-        self.values = dict(state["values"])
+        """Continue from a state of ``checkpoint`` (this bus or a fresh one of the scenario).
+
+        Call after ``start()``; the next ``step()`` computes tick ``state["tick"]`` exactly as
+        the checkpointed run would have. Observers without a checkpoint keep their fresh state
+        (they record from this tick on). To continue a run: ``start(); restore(state)``,
+        then ``step()`` while ``tick <= steps`` and no stop was requested, then
+        ``finalize(reason)``.
+
+        Raises
+        ------
+        CheckpointError
+            If the state is of another case, base step, set of participants or wiring (the
+            run length may differ), or a plugin's ``restore`` fails (then discard the bus).
+        """
+        assert getattr(self, "_ordered", None) is not None, "call start() first"
+        participants = [n for n in self.plugins if self.specs[n].role == Role.PARTICIPANT]
+        problems = mismatch(state, case=self.case, dt_ns=self.dt_ns, participants=participants)
+        if set(state["delay"]) != set(self._delay_lines):
+            problems.append("the delay lines differ (another wiring)")
+        if problems:
+            raise CheckpointError(problems, "the checkpoint does not belong to this run")
+        self.tick = int(state["tick"])
+        self.values.update({k: _frozen(np.array(v)) for k, v in state["values"].items()})
         for key, items in state["delay"].items():
-            self._delay_lines[key] = deque(items, maxlen=len(items))
-        for name, st in state["plugins"].items():
-            self.plugins[name].restore(st)
+            self._delay_lines[key] = deque((_frozen(np.array(x)) for x in items),
+                                           maxlen=self._delay_lines[key].maxlen)
+        self.status.update({n: Status(st) for n, st in state["status"].items()})
+        self.messages.update(state["messages"])
+        self._disabled = set(state["disabled"])
+        self.errors = [PluginError(p, m, k, t, RuntimeError(msg))
+                       for p, m, k, t, msg in state["errors"]]
+        saved = {**state["plugins"], **state["observers"]}
+        for name in self._ordered:
+            if name in saved:
+                try:
+                    self.plugins[name].restore(saved[name])
+                except Exception as exc:
+                    raise CheckpointError([f"plugin '{name}': restore() raised "
+                                           f"{type(exc).__name__}: {exc}"],
+                                          "restore failed") from exc
         self._stop = None
+        self._abort = False
 
     # ------------------------------------------------------------------ internals
     def _due(self, name: str, k: int) -> bool:

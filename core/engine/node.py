@@ -164,3 +164,41 @@ class AeroEngine(Plugin):
             for k in ("CL", "CD", "CY", "Cm"):
                 out[f"final_{k}"] = float(self._figures[f"aero/{k}"])
         return out
+
+    def checkpoint(self) -> dict:
+        """The engine's state between ticks as plain data (deep copies, picklable).
+
+        Tick and time, the solver with its particle field, the surface coupling's memory
+        (previous circulation and nodes, last solve), the published particle array (held
+        between ``particles_every`` ticks), the last inputs and figures, the solved tick and
+        the state and wind axes of that solve. The vehicle, the settings and the freestream
+        come from the config; a restored engine must have been ``setup()`` with the same one.
+        """
+        import copy
+
+        return {
+            "tick": self._tick, "t_ns": self._t_ns, "solved_tick": self._solved_tick,
+            "solver": self.solver.checkpoint(),
+            "coupling": None if self.coupling is None else self.coupling.checkpoint(),
+            "published": None if self._published is None else self._published.copy(),
+            "inputs": {k: np.array(v) for k, v in self._inputs.items()},
+            "figures": copy.deepcopy(self._figures),
+            "solve": copy.deepcopy((getattr(self, "_axes", None), getattr(self, "_state_k", None))),
+        }
+
+    def restore(self, state: dict) -> None:
+        """Set a set-up engine to a state of :meth:`checkpoint` (the field in place)."""
+        import copy
+
+        self._tick, self._t_ns = int(state["tick"]), int(state["t_ns"])
+        self._solved_tick = int(state["solved_tick"])
+        self.solver.restore(state["solver"])
+        if self.coupling is not None:
+            self.coupling.restore(state["coupling"])
+        pub = state["published"]
+        self._published = None if pub is None else np.array(pub)
+        self._inputs = {k: np.array(v) for k, v in state["inputs"].items()}
+        self._figures = copy.deepcopy(state["figures"])
+        axes, st = copy.deepcopy(state["solve"])
+        if axes is not None:
+            self._axes, self._state_k = axes, st

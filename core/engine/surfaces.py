@@ -225,3 +225,23 @@ class SurfaceCoupling:
                 field.remove(far)
         if self.last is not None:
             self.nodes_prev, self.gamma_prev = self._pending
+
+    def checkpoint(self) -> dict:
+        """The coupling's memory between ticks as plain data (deep copies): the circulation
+        and node positions of the previous solve (for the kinematic velocity, the wake gap
+        and the shedding of step 3), the last solve (embedded as static particles in step 7)
+        and the pending update. The particle field is the solver's, checkpointed there."""
+        import copy
+
+        return copy.deepcopy({"gamma_prev": self.gamma_prev, "nodes_prev": self.nodes_prev,
+                              "last": self.last, "pending": getattr(self, "_pending", None)})
+
+    def restore(self, state: dict) -> None:
+        """Set the coupling's memory to a state of :meth:`checkpoint`."""
+        import copy
+
+        state = copy.deepcopy(state)
+        self.gamma_prev, self.nodes_prev = state["gamma_prev"], state["nodes_prev"]
+        self.last = state["last"]
+        if state["pending"] is not None:
+            self._pending = state["pending"]

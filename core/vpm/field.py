@@ -21,7 +21,8 @@ dsdt_s         (n,)       m           integrator scratch (register of σ)
 Views are invalidated by growth (``add`` may reallocate): take them after adding. ``remove``
 swap-removes (the last rows move into the holes), so indices are not stable across removals.
 ``save``/``load`` write and read every column plus ``meta`` (scalars of the solver) in an
-``.npz`` file; a loaded field continues bit-for-bit.
+``.npz`` file; a loaded field continues bit-for-bit. ``checkpoint``/``restore`` do the same in
+memory (plain picklable data) for a whole-run checkpoint of the bus.
 """
 
 from __future__ import annotations
@@ -222,6 +223,26 @@ class ParticleField:
         f._n = self._n
         f.meta = dict(self.meta)
         return f
+
+    def checkpoint(self) -> dict:
+        """A deep copy of the field as plain data (picklable): ``{"n", "capacity",
+        "max_particles", "meta", "columns": {name: rows [:n]}}``; :meth:`restore` continues
+        bit-for-bit (rows beyond ``n`` are never read, so they are not kept)."""
+        return {"n": self._n, "capacity": self._cap, "max_particles": self.max_particles,
+                "meta": dict(self.meta),
+                "columns": {k: a[: self._n].copy() for k, a in self._buf.items()}}
+
+    def restore(self, state: dict) -> None:
+        """Set this field (in place: views and references to the object stay valid, views of
+        columns must be taken again) to a state of :meth:`checkpoint`."""
+        n = int(state["n"])
+        cap = max(int(state["capacity"]), n, 1)
+        self._buf = {k: np.zeros((cap, *shape), dtype=dt) for k, (shape, dt) in _COLUMNS.items()}
+        for k, a in state["columns"].items():
+            self._buf[k][:n] = a
+        self._cap, self._n = cap, n
+        self.max_particles = state["max_particles"]
+        self.meta = dict(state["meta"])
 
     def as_rows(self) -> np.ndarray:
         """(n, 7) array x, y, z, Γx, Γy, Γz, σ (the ``aero/particles`` signal layout)."""

@@ -21,6 +21,7 @@ The solver keeps no state outside the particle field except the scalars in ``fie
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Callable
 
 import numpy as np
@@ -240,6 +241,22 @@ class VPMSolver:
             ``n`` (particles), ``n_static``.
         """
         return field_diagnostics(self.field)
+
+    # ---------------------------------------------------------------- checkpoints
+    def checkpoint(self) -> dict:
+        """The solver's state as plain data (a deep copy): the field (with its ``meta``: step
+        count, time, σ₀) and the last core-reset report. The settings and the freestream come
+        from the config, so they are not part of it."""
+        info = self.last_reset_info
+        return {"field": self.field.checkpoint(),
+                "last_reset_info": None if info is None else copy.deepcopy(info)}
+
+    def restore(self, state: dict) -> None:
+        """Set the solver (and its field, in place) to a state of :meth:`checkpoint`."""
+        self.field.restore(state["field"])
+        info = state["last_reset_info"]
+        self.last_reset_info = None if info is None else copy.deepcopy(info)
+
 
 
 def field_diagnostics(field: ParticleField) -> dict:

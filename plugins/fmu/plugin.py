@@ -15,7 +15,9 @@ Per tick (the bus's master algorithm; FMI co-simulation's set-inputs / do-step /
 The spec follows the model description: inputs and outputs are the mapped variables; an output
 is feedthrough when ``<ModelStructure>`` lists a mapped input among its dependencies, or lists
 no dependencies at all (conservative). ``checkpoint()`` returns the serialized FMU state when the
-FMU can serialize it (else a state handle kept until finalize) and ``restore()`` sets it back.
+FMU can serialize it (else a state handle kept until finalize, valid in this process only; no
+``canGetAndSetFMUstate``: NotImplementedError) with the held outputs and the samples of the
+figures, and ``restore()`` sets it back, also in a fresh run of the same scenario.
 """
 
 from __future__ import annotations
@@ -280,18 +282,32 @@ class FMUPlugin(Plugin):
 
     # ------------------------------------------------------------------ checkpoints
     def checkpoint(self) -> dict:
-        """The FMU state (serialized bytes when supported) and the held outputs."""
+        """The FMU state, the held outputs and the recorded figures' samples.
+
+        The FMU state is its serialized bytes when the FMU declares ``canSerializeFMUstate``
+        (a checkpoint that can go to a file and into a new run); with only
+        ``canGetAndSetFMUstate`` it is a handle that works in this process, on this plugin
+        (kept until finalize; pickling it raises); without either, NotImplementedError.
+        """
+        info = self.fmu.info
+        if not info.can_get_set_state:
+            raise NotImplementedError(
+                f"plugin '{self.name}': FMU {self.config.fmu} does not declare "
+                "canGetAndSetFMUstate, so its state cannot be saved")
         handle = self.fmu.get_state()
-        if self.fmu.info.can_serialize_state:
+        if info.can_serialize_state:
             try:
                 state = {"fmu_bytes": self.fmu.serialize_state(handle)}
             finally:
                 self.fmu.free_state(handle)
         else:
             self._handles.append(handle)
-            state = {"fmu_handle": handle}
+            state = {"fmu_handle": _StateHandle(self, handle)}
         state["held"] = {k: v.copy() for k, v in self._held.items()}
         state["time"] = self.fmu.time
+        state["reported"] = [(t, list(v)) for t, v in self._reported]
+        state["track"] = list(self._track)
+        state["now"] = dict(self._now)
         return state
 
     def restore(self, state: dict) -> None:
@@ -303,8 +319,31 @@ class FMUPlugin(Plugin):
             finally:
                 self.fmu.free_state(handle)
         else:
-            self.fmu.set_state(state["fmu_handle"])
+            self.fmu.set_state(state["fmu_handle"].for_plugin(self))
         self._held = {k: v.copy() for k, v in state["held"].items()}
-        t = self.fmu.time = state["time"]
-        self._reported = [row for row in self._reported if row[0] <= t]
-        self._track = [row for row in self._track if row[0] < t]
+        self.fmu.time = state["time"]
+        self._reported = [(t, list(v)) for t, v in state["reported"]]
+        self._track = list(state["track"])
+        self._now = dict(state["now"])
+
+
+class _StateHandle:
+    """An FMU state handle, valid only in the plugin (and FMU instance) that made it."""
+
+    def __init__(self, plugin: FMUPlugin, handle):
+        self.owner = (plugin.name, id(plugin.fmu))
+        self.handle = handle
+        self.fmu = plugin.config.fmu
+
+    def for_plugin(self, plugin: FMUPlugin):
+        if (plugin.name, id(plugin.fmu)) != self.owner:
+            raise NotImplementedError(self._why(plugin.name))
+        return self.handle
+
+    def _why(self, name: str) -> str:
+        return (f"plugin '{name}': FMU {self.fmu} does not declare canSerializeFMUstate, so "
+                "its state can only be restored into the same FMU instance in this process "
+                "(not written to a file or restored into a new run)")
+
+    def __reduce__(self):
+        raise NotImplementedError(self._why(self.owner[0]))

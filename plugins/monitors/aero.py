@@ -302,6 +302,27 @@ class AeroMonitor(Observer):
                 mean[q] = np.mean(np.stack(hist), axis=0)
         return {"last": last, "mean": mean}
 
+    # ------------------------------------------------------------------------- checkpoints
+
+    def checkpoint(self) -> dict:
+        """The recorded histories as plain data (copies): observed times and ticks, the rows
+        of scalars, the latest sectional arrays and their window."""
+        return {"t": list(self._t), "ticks": list(self._ticks),
+                "rows": [r.copy() for r in self._rows],
+                "latest": {k: v.copy() for k, v in self._latest.items()},
+                "section_hist": {k: [a.copy() for a in h] for k, h in self._section_hist.items()}}
+
+    def restore(self, state: dict) -> None:
+        """Set a set-up monitor's histories to a state of :meth:`checkpoint` (the window
+        length is this run's)."""
+        self._t = list(state["t"])
+        self._ticks = list(state["ticks"])
+        self._rows = [np.array(r) for r in state["rows"]]
+        self._latest = {k: np.array(v) for k, v in state["latest"].items()}
+        for sig, hist in self._section_hist.items():
+            hist.clear()
+            hist.extend(np.array(a) for a in state["section_hist"].get(sig, ()))
+
     # ----------------------------------------------------------------------------- outputs
 
     def finalize(self, reason: str) -> None:

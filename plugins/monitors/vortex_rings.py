@@ -134,6 +134,28 @@ class VortexRingMonitor(Observer):
         self._t.append(snap.t_s)
         self._centroids.append(np.array([centroid(rows[b]) for b in self._blocks]))
 
+    def checkpoint(self) -> dict:
+        """The recorded samples as plain data (copies): times, centroids, first and last
+        particle rows, travel axis, ring blocks and the theoretical speed."""
+        blocks = getattr(self, "_blocks", None)
+        return {"t": list(self._t), "centroids": [c.copy() for c in self._centroids],
+                "first": None if self._first is None else self._first.copy(),
+                "last": None if self._last is None else self._last.copy(),
+                "axis": None if self._axis is None else self._axis.copy(),
+                "blocks": None if blocks is None else [(b.start, b.stop) for b in blocks],
+                "theory": self._theory}
+
+    def restore(self, state: dict) -> None:
+        """Set an initialized monitor to a state of :meth:`checkpoint`."""
+        self._t = list(state["t"])
+        self._centroids = [np.array(c) for c in state["centroids"]]
+        for key in ("first", "last", "axis"):
+            v = state[key]
+            setattr(self, f"_{key}", None if v is None else np.array(v))
+        if state["blocks"] is not None:
+            self._blocks = [slice(a, b) for a, b in state["blocks"]]
+        self._theory = state["theory"]
+
     def summary(self) -> dict[str, float]:
         if self._first is None or len(self._t) < 2:
             return {}
