@@ -122,8 +122,15 @@ def run(config: ConfigArg,
             "--out", "-o", help="Run folder (default runs/<name>-<UTC stamp>/).")] = None,
         set_: SetOpt = None,
         quiet: Annotated[bool, typer.Option(
-            "--quiet", "-q", help="No progress bar and no figures table.")] = False) -> None:
+            "--quiet", "-q", help="No progress bar and no figures table.")] = False,
+        checkpoint_every: Annotated[int | None, typer.Option(
+            "--checkpoint-every", min=1,
+            help="Write checkpoint.pkl in the run folder every N ticks.")] = None,
+        restart: Annotated[Path | None, typer.Option(
+            "--restart", help="Continue from a checkpoint.pkl of the same scenario.")] = None,
+        ) -> None:
     """Run a scenario and write its run folder (summary.json, run.mcap, ...)."""
+    from vortexhub.core.bus.checkpoint import CheckpointError
     from vortexhub.core.config import ConfigError, load_scenario
     from vortexhub.runner import run_scenario
 
@@ -132,19 +139,23 @@ def run(config: ConfigArg,
     except ConfigError as exc:
         _report_problems(exc)
         raise typer.Exit(EXIT_CONFIG) from None
+    options = {"checkpoint_every": checkpoint_every, "restart": restart}
     handler = RichHandler(console=err_console, show_time=False, show_path=False,
                           level=logging.WARNING)
     logging.getLogger("vortexhub").addHandler(handler)
     try:
         if quiet:
-            result = run_scenario(scenario, out)
+            result = run_scenario(scenario, out, **options)
         else:
             console.print(f"[bold]{scenario.case}[/]: {scenario.run.n_steps} steps of "
                           f"{scenario.run.dt:g} s, plugins: {', '.join(scenario.plugins)}")
             with RichProgress(scenario.run.n_steps, console) as bar:
-                result = run_scenario(scenario, out, progress=bar)
+                result = run_scenario(scenario, out, progress=bar, **options)
     except ConfigError as exc:
         _report_problems(exc)
+        raise typer.Exit(EXIT_CONFIG) from None
+    except CheckpointError as exc:
+        _say(f"[bold red]cannot restart[/]: {escape(str(exc))}", err_console)
         raise typer.Exit(EXIT_CONFIG) from None
     finally:
         logging.getLogger("vortexhub").removeHandler(handler)
@@ -210,13 +221,13 @@ def describe_plugins() -> list[PluginRow]:
     reason instead of stopping the listing.
     """
     from vortexhub.core.bus import Observer
-    from vortexhub.core.config.plugins import installed_plugins, load_plugin_class
+    from vortexhub.core.config.plugins import installed_plugins, try_load_plugin_class
 
     rows = []
     for name, target in installed_plugins().items():
         row = PluginRow(name, target)
         rows.append(row)
-        cls, why = load_plugin_class(name)
+        cls, why = try_load_plugin_class(name)
         if cls is None:
             row.error = f"failed to load: {why}"
             continue

@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 
 from vortexhub.core.bus.plugin import Plugin, PluginSpec, Role
+from vortexhub.core.bus.resource import Resource
 from vortexhub.core.bus.scheduler import Bus, RunReport
 from vortexhub.core.bus.signal import Signal
 from vortexhub.core.bus.time import to_ns
@@ -90,11 +91,28 @@ class HarnessResult:
     times_s: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
 
+class FixedResources(Plugin):
+    """Provides given setup-time resources (those the plugin under test requires)."""
+
+    def __init__(self, name: str, declared: list[Resource], values: Mapping[str, Any]):
+        super().__init__(name)
+        self.declared = declared
+        self.values = dict(values)
+
+    def spec(self) -> PluginSpec:
+        return PluginSpec(provides=list(self.declared), doc="fixed resources of the harness")
+
+    def resources(self) -> Mapping[str, Any]:
+        return self.values
+
+
 def drive(plugin: Plugin, inputs: InputSource | None = None, steps: int = 10,
-          dt: float = 0.01, shared: dict | None = None, run_dir=None) -> HarnessResult:
+          dt: float = 0.01, resources: Mapping[str, Any] | None = None,
+          run_dir=None) -> HarnessResult:
     """Run ``plugin`` alone against fixed inputs for ``steps`` ticks of ``dt`` [s].
 
-    Inputs the source does not provide stay unconnected (allowed only if optional).
+    Inputs the source does not provide stay unconnected (allowed only if optional);
+    ``resources`` provides the setup-time resources the plugin requires, by name.
     """
     spec = plugin.spec()
     provided = inputs(0, 0.0) if callable(inputs) else (inputs or {})
@@ -102,10 +120,13 @@ def drive(plugin: Plugin, inputs: InputSource | None = None, steps: int = 10,
     others: list[Plugin] = []
     if in_signals:
         others.append(FixedInputs("harness_inputs", in_signals, inputs, dt))
+    given = [r for r in spec.requires if r.name in (resources or {})]
+    if given:
+        others.append(FixedResources("harness_resources", given, resources or {}))
     recorder = Recorder("harness_recorder", spec.outputs)
     bus = Bus(others + [plugin, recorder], to_ns(dt), steps, run_dir=run_dir,
               record_trace=True)
-    report = bus.run(shared=shared)
+    report = bus.run()
     outputs = {k: _stack(v) for k, v in recorder.records.items()}
     trace = [t for t in report.trace if not t[0].startswith("harness_")]
     return HarnessResult(outputs, trace, report, np.array(recorder.ticks) * dt)

@@ -1,4 +1,37 @@
-"""Plugin protocol: what a bus participant or observer declares and implements."""
+"""Plugin protocol: what a bus participant or observer declares, implements and may rely on.
+
+The rules of the protocol (the scheduler, :mod:`vortexhub.core.bus.scheduler`, enforces them;
+``tests/contract/test_protocol.py`` breaks when a plugin reaches around them)::
+
+    declare, before anything runs (pure: no files, no SDK sessions, no side effects):
+        spec()       -> PluginSpec: inputs and outputs (Signal), feedthrough per output,
+                        period, role, observe_all, provides and requires (Resource)
+        resources()  -> {name: value} for every resource in spec().provides
+
+    a plugin may READ only
+        its own typed config (self.config, validated from its Config model before the run),
+        the values of its declared inputs (set_inputs; observers: Snapshot.values holds their
+            inputs only, or every signal with observe_all),
+        the SetupContext: clock (dt_ns, steps, period), run folder, case name, its logger,
+            the signal catalogue of the run, which of its optional inputs are connected, and
+            ctx.resources = exactly the resources it declared in requires;
+        never another plugin object, the scenario file or dict, or module-level shared state.
+    a plugin may WRITE only
+        its declared outputs, returned by get_outputs() (anything else is an error),
+        files under ctx.run_dir (when it is not None),
+        log records through ctx.log.
+    a plugin may ASSUME this order (one run):
+        spec() and resources() of every plugin (build; `vortexhub check` stops here)
+        setup(ctx) for all, in execution order, then initialize(t_0) for all
+        per tick k, for participants in order of the feedthrough graph:
+            set_inputs(values at t_k) -> get_outputs()       (no time advance)
+        observers: observe(read-only snapshot of t_k)
+        per tick k, for participants: [set_inputs(final values at t_k)] -> do_step(t_k, dt)
+        after the last tick: summary() of every plugin -> on_summary(summary.json contents)
+        finalize(reason) for every plugin that was set up, in reverse order, always.
+    checkpoint()/restore(state) are optional; a plugin that has them returns/accepts a deep,
+        picklable copy of its evolving state.
+"""
 
 from __future__ import annotations
 
@@ -11,6 +44,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from vortexhub.core.bus.resource import Resource
 from vortexhub.core.bus.signal import Signal
 from vortexhub.core.bus.status import Status
 
@@ -42,6 +76,11 @@ class PluginSpec:
         Observers only: see every signal on the bus (the logger), not just ``inputs``.
     doc : str
         One line saying what the plugin does.
+    provides : list of Resource
+        Setup-time objects this plugin makes available (values from ``Plugin.resources()``).
+    requires : list of Resource
+        Setup-time objects this plugin needs (``ctx.resources``); a required one without a
+        provider is a build error.
     """
 
     inputs: list[Signal] = field(default_factory=list)
@@ -51,6 +90,8 @@ class PluginSpec:
     role: Role = Role.PARTICIPANT
     observe_all: bool = False
     doc: str = ""
+    provides: list[Resource] = field(default_factory=list)
+    requires: list[Resource] = field(default_factory=list)
 
     def is_feedthrough(self, output: str) -> bool:
         """Whether ``output`` depends on the inputs at the same instant."""
@@ -64,9 +105,10 @@ class PluginSpec:
         return any(self.is_feedthrough(s.name) for s in self.outputs)
 
 
-@dataclass
+@dataclass(frozen=True)
 class SetupContext:
-    """What a plugin gets at setup: the run's clock, folder, config and the signal catalogue.
+    """What a plugin gets at setup: the run's clock and folder, the signal catalogue, and the
+    resources it declared. Nothing else of the run reaches a plugin.
 
     Attributes
     ----------
@@ -76,29 +118,30 @@ class SetupContext:
         Number of base steps of the run.
     run_dir : Path or None
         Run folder (None in tests that write nothing).
-    scenario : dict
-        The resolved scenario config.
     signals : Mapping[str, Signal]
         Every output on the bus, by name (plus ``bus/health/<plugin>``).
-    shared : dict
-        Objects that plugins publish for each other at setup (e.g. ``shared["vehicle"]``).
     log : logging.Logger
         Logger of this plugin.
     case : str
         Case name of the run.
     period : int
         This plugin's effective period [base ticks].
+    connected : frozenset of str
+        This plugin's inputs that are fed by an output (the others hold their start values).
+    resources : Mapping[str, Any]
+        The resources this plugin declared in ``spec().requires`` that some plugin provides
+        (a :class:`~vortexhub.core.bus.resource.DeclaredView`: any other name is an error).
     """
 
     dt_ns: int
     steps: int
     run_dir: Path | None = None
-    scenario: dict = field(default_factory=dict)
     signals: Mapping[str, Signal] = field(default_factory=dict)
-    shared: dict = field(default_factory=dict)
     log: logging.Logger = field(default_factory=lambda: logging.getLogger("vortexhub"))
     case: str = ""
     period: int = 1
+    connected: frozenset[str] = frozenset()
+    resources: Mapping[str, Any] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -157,8 +200,12 @@ class Plugin:
         self.message = ""
 
     def spec(self) -> PluginSpec:
-        """Declare inputs, outputs, feedthrough and role (pure)."""
+        """Declare inputs, outputs, feedthrough, role and resources (pure)."""
         raise NotImplementedError
+
+    def resources(self) -> Mapping[str, Any]:
+        """Values of the resources declared in ``spec().provides`` (pure, called at build)."""
+        return {}
 
     def setup(self, ctx: SetupContext) -> None:
         """Allocate resources; ``ctx`` gives the clock, run folder and signal catalogue."""
@@ -183,6 +230,13 @@ class Plugin:
     def summary(self) -> dict[str, float]:
         """Figures of the case for ``summary.json`` (flat dict)."""
         return {}
+
+    def on_summary(self, summary: Mapping[str, Any]) -> None:
+        """Receive the run's summary (the contents of ``summary.json``) before ``finalize``.
+
+        Called once, after every plugin's :meth:`summary`, for every plugin that was set up
+        (the logger stores it in the log). The mapping must not be changed.
+        """
 
     def checkpoint(self) -> Any:
         """Return a copy of the evolving state (optional)."""

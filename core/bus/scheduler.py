@@ -5,8 +5,11 @@ Master algorithm (base step dt, ticks k = 0 .. K, t_k = k dt, integer nanosecond
     build:  spec() of every plugin; resolve inputs to outputs (same name, or an explicit
             Connection with optional delay d and start value); check units and shapes; order
             the participants topologically over zero-delay feedthrough edges; a zero-delay
-            feedthrough cycle is refused with the cycle printed. All problems at once.
-    start:  setup(ctx) for every plugin in order, then initialize(t_0).
+            feedthrough cycle is refused with the cycle printed; resources() of every
+            provider, each requirement matched to one provider of the declared type.
+            All problems at once.
+    start:  setup(ctx) for every plugin in order (ctx.resources: its declared requirements),
+            then initialize(t_0).
     for k in 0 .. K:
         for p in participants, in order, if k % period(p) == 0:      # outputs at t_k
             p.set_inputs(current values of p's inputs)                # delayed edges: value
@@ -14,14 +17,14 @@ Master algorithm (base step dt, ticks k = 0 .. K, t_k = k dt, integer nanosecond
         held values of plugins not due at k stay as they are          # zero-order hold
         health signals bus/health/<p> updated
         for o in observers, if k % period(o) == 0:
-            o.observe(read-only snapshot of every value at t_k)
+            o.observe(read-only snapshot at t_k: its inputs, or every value if observe_all)
         if k == K or a stop was requested: break
         for p in participants, in order, if k % period(p) == 0:      # advance to t_{k+period}
             if p read an output produced after it in the order:
                 p.set_inputs(final values at t_k)
             p.do_step(t_k, period(p) dt)
         push the values of tick k into the delay lines
-    before_finalize(report)                                           # runner: summary, log
+    before_finalize(report)                   # runner: summary() of all, on_summary(summary)
     for p in reversed(all plugins that were set up): p.finalize(reason)   # always
 
 Failure policy::
@@ -56,6 +59,7 @@ from vortexhub.core.bus.checkpoint import FORMAT_VERSION as CHECKPOINT_FORMAT
 from vortexhub.core.bus.checkpoint import CheckpointError, mismatch
 from vortexhub.core.bus.graph import Connection, Wiring, resolve
 from vortexhub.core.bus.plugin import Observer, Plugin, PluginSpec, Role, SetupContext, Snapshot
+from vortexhub.core.bus.resource import DeclaredView
 from vortexhub.core.bus.signal import Signal
 from vortexhub.core.bus.status import BusBuildError, PluginError, Status, Terminate
 
@@ -121,8 +125,6 @@ class Bus:
         Per plugin name: period override [ticks]; error policy (abort|disable|ignore).
     run_dir : Path, optional
         Run folder given to plugins.
-    scenario : dict, optional
-        Resolved scenario config given to plugins.
     case : str
         Case name.
     record_trace : bool
@@ -133,8 +135,7 @@ class Bus:
                  connections: list[Connection] | None = None,
                  periods: Mapping[str, int] | None = None,
                  on_error: Mapping[str, str] | None = None,
-                 run_dir: Path | None = None, scenario: dict | None = None, case: str = "",
-                 record_trace: bool = False):
+                 run_dir: Path | None = None, case: str = "", record_trace: bool = False):
         names = [p.name for p in plugins]
         dupes = sorted({n for n in names if names.count(n) > 1})
         if dupes:
@@ -146,11 +147,11 @@ class Bus:
         self.steps = int(steps)
         self.connections = list(connections or [])
         self.run_dir = run_dir
-        self.scenario = scenario or {}
         self.case = case
         self.record_trace = record_trace
         self.trace: list[tuple[str, str, int]] = []
         self.specs: dict[str, PluginSpec] = {}
+        self.resources: dict[str, object] = {}
         self._periods = dict(periods or {})
         self._on_error = dict(on_error or {})
         self.wiring: Wiring | None = None
@@ -187,6 +188,7 @@ class Bus:
             if spec.role == Role.OBSERVER and not isinstance(p, Observer):
                 problems.append(f"plugin '{name}': role observer needs an Observer subclass")
             self.specs[name] = spec
+        problems += self._resolve_resources()
         if problems:
             raise BusBuildError(problems)
         self.wiring = resolve(self.specs, self.connections)
@@ -203,6 +205,47 @@ class Bus:
                     self._late_inputs.add(name)
         return self.wiring
 
+    def _resolve_resources(self) -> list[str]:
+        """Collect provided resources, check their types, match every requirement."""
+        problems: list[str] = []
+        providers: dict[str, str] = {}
+        for name, spec in self.specs.items():
+            if not spec.provides:
+                continue
+            try:
+                values = dict(self.plugins[name].resources())
+            except Exception as exc:  # like spec(): pure, reported as a build problem
+                problems.append(f"plugin '{name}': resources() raised "
+                                f"{type(exc).__name__}: {exc}")
+                continue
+            for res in spec.provides:
+                if res.name in providers:
+                    problems.append(f"resource '{res.name}' is provided by both plugin "
+                                    f"'{providers[res.name]}' and plugin '{name}'")
+                    continue
+                if res.name not in values:
+                    continue  # declared but not available in this configuration
+                value = values[res.name]
+                if not isinstance(value, res.type):
+                    problems.append(f"plugin '{name}': resource '{res.name}' must be a "
+                                    f"{res.type.__name__} (got {type(value).__name__})")
+                    continue
+                providers[res.name] = name
+                self.resources[res.name] = value
+        for name, spec in self.specs.items():
+            for res in spec.requires:
+                if res.name in self.resources:
+                    if not isinstance(self.resources[res.name], res.type):
+                        problems.append(f"plugin '{name}' requires resource '{res.name}' as a "
+                                        f"{res.type.__name__}; plugin '{providers[res.name]}' "
+                                        f"provides a "
+                                        f"{type(self.resources[res.name]).__name__}")
+                elif not res.optional:
+                    problems.append(f"plugin '{name}' requires resource '{res.name}' "
+                                    f"({res.doc or res.type.__name__}), and no plugin of the "
+                                    "scenario provides it")
+        return problems
+
     @property
     def signals(self) -> dict[str, Signal]:
         """Every output on the bus plus the health signals, by name."""
@@ -215,8 +258,7 @@ class Bus:
 
     # ------------------------------------------------------------------ run
     def run(self, progress: Callable[[int, int, Mapping[str, np.ndarray]], None] | None = None,
-            before_finalize: Callable[[RunReport], None] | None = None,
-            shared: dict | None = None) -> RunReport:
+            before_finalize: Callable[[RunReport], None] | None = None) -> RunReport:
         """Build (if needed), set up, run every tick, finalize; return the report.
 
         Parameters
@@ -225,21 +267,41 @@ class Bus:
             ``progress(tick, t_ns, values)`` after every tick.
         before_finalize : callable, optional
             Called with the report before the plugins are finalized (summary, log hooks).
-        shared : dict, optional
-            Objects made available to every plugin at setup as ``ctx.shared``.
         """
         wall0 = time.perf_counter()
         if self.wiring is None:
             self.build()
         try:
-            self.start(shared)
+            self.start()
             while self._stop is None and self.tick <= self.steps:
                 self.step()
                 if progress is not None:
                     progress(self.tick - 1, (self.tick - 1) * self.dt_ns, self.values)
         except KeyboardInterrupt:  # Ctrl-C: still summarise and finalize, report FAILED
-            self._stop = "interrupted"
-            self._interrupted = True
+            self.interrupt()
+        return self.close(wall0, before_finalize)
+
+    @property
+    def done(self) -> bool:
+        """Whether the run has ended: the last tick was computed, or a plugin stopped it."""
+        return self._stop is not None or self.tick > self.steps
+
+    def interrupt(self, reason: str = "interrupted") -> None:
+        """Stop the run from outside (Ctrl-C): it will be summarised, finalized and FAILED."""
+        self._stop = reason
+        self._interrupted = True
+
+    def close(self, wall0: float,
+              before_finalize: Callable[[RunReport], None] | None = None) -> RunReport:
+        """End the run: ``before_finalize(report)``, then finalize every plugin; the report.
+
+        Parameters
+        ----------
+        wall0 : float
+            ``time.perf_counter()`` when the run started (for the report's wall time).
+        before_finalize : callable, optional
+            Called with the report before the plugins are finalized (summary, log hooks).
+        """
         reason = self._stop or "completed"
         report = self._report(time.perf_counter() - wall0, reason)
         try:
@@ -249,11 +311,10 @@ class Bus:
             self.finalize(reason)
         return self._report(time.perf_counter() - wall0, reason)
 
-    def start(self, shared: dict | None = None) -> None:
+    def start(self) -> None:
         """setup() and initialize() every plugin, in order."""
         assert self.wiring is not None
         signals = self.signals
-        shared = {} if shared is None else shared
         for name in self.plugins:
             self.status[name] = Status.OK
             self.messages[name] = ""
@@ -261,9 +322,13 @@ class Bus:
             self.values[sig.name] = _frozen(sig.start_value())
         ordered = self.wiring.order + [n for n in self.plugins if n not in self.wiring.order]
         for name in ordered:
-            ctx = SetupContext(self.dt_ns, self.steps, self.run_dir, self.scenario, signals,
-                               shared, logging.getLogger(f"vortexhub.{name}"), self.case,
-                               self.specs[name].period)
+            spec = self.specs[name]
+            ctx = SetupContext(
+                self.dt_ns, self.steps, self.run_dir, signals,
+                logging.getLogger(f"vortexhub.{name}"), self.case, spec.period,
+                connected=frozenset(e.dst.name for e in self.wiring.edges.get(name, [])),
+                resources=DeclaredView(name, "resource", [r.name for r in spec.requires],
+                                       self.resources, "spec().requires"))
             self._set_up.append(name)
             self._call(name, "setup", -1, self.plugins[name].setup, ctx)
             if self._abort:
@@ -460,9 +525,15 @@ class Bus:
         observers = [n for n in self.plugins if self.specs[n].role == Role.OBSERVER]
         if not observers:
             return
-        snap = Snapshot(k, t_ns, dict(self.values), self.signals, dict(self.status))
+        values, signals, health = dict(self.values), self.signals, dict(self.status)
+        full = Snapshot(k, t_ns, values, signals, health)
         for name in observers:
             if self._due(name, k):
+                spec = self.specs[name]
+                snap = full if spec.observe_all else Snapshot(
+                    k, t_ns, DeclaredView(name, "signal", [s.name for s in spec.inputs], values,
+                                          "spec().inputs (or set observe_all)"),
+                    signals, health)
                 self._call(name, "observe", k, self.plugins[name].observe, snap)
 
     def _call(self, name: str, method: str, k: int, fn, *args):

@@ -1,16 +1,18 @@
 """Load a scenario: find it, read it, include, override, validate everything, report all at once.
 
-``load_scenario(ref, overrides)`` runs these phases and raises one :class:`ConfigError` with every
-problem found in any of them (a broken phase only stops what depends on it):
+``load_scenario(source, overrides)`` runs these phases and raises one :class:`ConfigError` with
+every problem found in any of them (a broken phase only stops what depends on it):
 
-1. find the file: a path, else a packaged scenario ``vortexhub/configs/<ref>.yaml``;
+1. find the file: a path, else a packaged scenario ``vortexhub/configs/<ref>.yaml`` — or take
+   a mapping given from Python (the same keys as the file; ``include:`` and relative file names
+   resolve against ``base_dir``, default the working folder);
 2. read the YAML (syntax errors, duplicate keys), resolve ``include:`` files;
 3. apply ``--set`` overrides;
 4. validate the top level (``case``, ``run``, ``connect``, unknown keys);
 5. for each plugin (``engine:`` adds ``aero: {use: engine}``; ``log: {use: mcap}`` is added unless
    disabled): validate its entry, load its class (unknown ``use`` -> closest installed name) and
-   validate its ``config:`` block with the class's ``Config`` model; ``engine:`` is validated with
-   :class:`vortexhub.core.config.engine.EngineSettings` when that module exists.
+   validate its ``config:`` block with the class's ``Config`` model (``engine:`` with the engine
+   plugin's, :class:`vortexhub.core.config.engine.EngineSettings`).
 
 A ``use: module:Class`` may name a module in the scenario's folder (appended to ``sys.path``).
 Plugin ``Config`` models and ``EngineSettings`` are validated with the pydantic context
@@ -20,9 +22,9 @@ resolve a relative file name against the scenario's folder.
 
 from __future__ import annotations
 
-import importlib
+import copy
 import sys
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -38,7 +40,7 @@ from vortexhub.core.config.errors import (
 )
 from vortexhub.core.config.model import PluginEntry, Scenario
 from vortexhub.core.config.overrides import apply_overrides
-from vortexhub.core.config.plugins import installed_plugins, is_observer, load_plugin_class
+from vortexhub.core.config.plugins import installed_plugins, is_observer, try_load_plugin_class
 from vortexhub.core.config.scenario import PluginSettings, ScenarioSettings
 from vortexhub.core.config.yamlio import load_yaml_file, resolve_includes
 
@@ -113,18 +115,6 @@ def _validate_block(model: type[BaseModel], data: Any, prefix: tuple, file: str,
                                                                 origin_of, data)
 
 
-def _engine_model(file: str) -> tuple[type[BaseModel] | None, list[ConfigProblem]]:
-    try:
-        module = importlib.import_module("vortexhub.core.config.engine")
-    except ModuleNotFoundError as exc:
-        if exc.name == "vortexhub.core.config.engine":
-            return None, []
-        return None, [ConfigProblem(file, "engine", f"cannot load EngineSettings: {exc}")]
-    except Exception as exc:  # noqa: BLE001 - report a broken module as a config problem
-        return None, [ConfigProblem(file, "engine", f"cannot load EngineSettings: {exc!r}")]
-    return getattr(module, "EngineSettings", None), []
-
-
 _TUNING = {"period", "on_error", "enabled"}
 
 
@@ -164,10 +154,17 @@ def _plugin_entries(raw: dict) -> list[tuple[str, Any, tuple]]:
     return entries
 
 
-def _read(path: Path, overrides: Sequence[str]) -> tuple[dict, dict, list[ConfigProblem]]:
+MAPPING_NAME = "<mapping>"  # how a scenario given as a Python mapping is named in problems
+
+
+def _read(path: Path, overrides: Sequence[str],
+          mapping: Mapping | None = None) -> tuple[dict, dict, list[ConfigProblem]]:
     """Phases 2 and 3: the raw mapping with includes and overrides, its origins, problems."""
     file = path.name
-    raw, problems = load_yaml_file(path, file)
+    if mapping is None:
+        raw, problems = load_yaml_file(path, file)
+    else:
+        raw, problems = copy.deepcopy(dict(mapping)), []
     if raw is None and not problems:
         raw = {}  # an empty file: reported as a missing run: by validation
     if raw is not None and not isinstance(raw, dict):
@@ -184,25 +181,37 @@ def _read(path: Path, overrides: Sequence[str]) -> tuple[dict, dict, list[Config
     return raw, origins, problems + found
 
 
-def load_scenario(ref: str | Path, overrides: Sequence[str] = ()) -> Scenario:
+def load_scenario(source: str | Path | Mapping, overrides: Sequence[str] = (), *,
+                  base_dir: str | Path | None = None) -> Scenario:
     """Load, override and validate a scenario; raise :class:`ConfigError` with every problem.
 
     Parameters
     ----------
-    ref : str or pathlib.Path
-        A YAML file, or the name of a packaged scenario (``swept_wing``).
+    source : str, pathlib.Path or Mapping
+        A YAML file, the name of a packaged scenario (``swept_wing``), or a mapping with the
+        keys of a scenario file (from Python).
     overrides : sequence of str
         ``KEY=VALUE`` strings (``run.dt=0.001``) applied before validation.
+    base_dir : path, optional
+        For a mapping: the folder that ``include:``, ``use: module:Class`` and relative file
+        names resolve against (default: the working folder). Ignored for a file.
 
     Returns
     -------
     Scenario
         The validated scenario with each enabled plugin's class and validated config.
     """
-    path = find_scenario(ref)
+    if isinstance(source, Mapping):
+        root = Path(base_dir or ".").resolve()
+        path = root / MAPPING_NAME
+        raw, origins, problems = _read(path, overrides, source)
+        stem = "scenario"
+    else:
+        path = find_scenario(source)
+        root = path.parent.resolve()
+        raw, origins, problems = _read(path, overrides)
+        stem = path.stem
     file = path.name
-    root = path.parent.resolve()
-    raw, origins, problems = _read(path, overrides)
     origin_of = _origin_lookup(origins)
     context = {"base_dir": root, "scenario_file": path.resolve()}
     if str(root) not in sys.path:  # `use: module:Class` may name a module next to the scenario
@@ -245,7 +254,7 @@ def load_scenario(ref: str | Path, overrides: Sequence[str] = ()) -> Scenario:
             disabled.append(name)
             continue
         use_path = prefix if is_engine else (*prefix, "use")
-        cls, message = load_plugin_class(settings.use)
+        cls, message = try_load_plugin_class(settings.use)
         if cls is None and is_engine and message.startswith("unknown plugin"):
             message = (f"no aero engine installed: an engine: block needs the plugin "
                        f"'{ENGINE_PLUGIN[1]}' ({message})")
@@ -254,10 +263,6 @@ def load_scenario(ref: str | Path, overrides: Sequence[str] = ()) -> Scenario:
                                           message))
         config_prefix = prefix if is_engine else (*prefix, "config")
         model = getattr(cls, "Config", None) if cls is not None else None
-        if is_engine:
-            engine_model, found = _engine_model(file)
-            problems += found
-            model = engine_model or model
         config: Any = settings.config
         if isinstance(model, type) and issubclass(model, BaseModel):
             config, found = _validate_block(model, settings.config, config_prefix, file,
@@ -279,7 +284,7 @@ def load_scenario(ref: str | Path, overrides: Sequence[str] = ()) -> Scenario:
     if problems or top is None:
         raise ConfigError(list(dict.fromkeys(problems)))  # same problem seen twice: once
     return Scenario(
-        case=top.case or path.stem,
+        case=top.case or stem,
         description=top.description,
         run=top.run,
         engine=engine_settings,

@@ -29,15 +29,17 @@ from vortexhub.core.config.engine import EngineSettings
 from vortexhub.core.config.vehicle import build_vehicle
 from vortexhub.core.engine.outputs import vehicle_figures, wind_axes
 from vortexhub.core.engine.signals import STATE_INPUTS, surface_inputs, surface_outputs
-from vortexhub.core.engine.surfaces import CouplingOptions, SurfaceCoupling
+from vortexhub.core.engine.surfaces import SurfaceCoupling
 from vortexhub.core.kinematics.frames import quat_from_euler, quat_integrate, rotate_B_to_N
 from vortexhub.core.kinematics.vehicle import VehicleState
+from vortexhub.core.signals import MASS, shared
 from vortexhub.core.vpm.field import ParticleField
 from vortexhub.core.vpm.solver import VPMSolver
 
-PARTICLES = Signal("aero/particles", "1", (-1, 7), frame="N", start=None,
-                   doc="particle field rows: x, y, z [m], Γx, Γy, Γz [m^3/s], σ [m]")
-N_PARTICLES = Signal("aero/n_particles", "1", (), doc="number of particles in the field")
+PARTICLES = shared("aero/particles")
+N_PARTICLES = shared("aero/n_particles")
+RHO = "atmo/rho"
+ISA_SEA_LEVEL_RHO = 1.225  # [kg/m^3] where neither the config nor a signal gives the density
 
 
 def default_state(cfg: EngineSettings) -> VehicleState:
@@ -61,13 +63,24 @@ class AeroEngine(Plugin):
         outputs = [PARTICLES, N_PARTICLES]
         inputs: list[Signal] = []
         feed = {s.name: False for s in outputs}
+        provides = []
         if self.vehicle is not None:
             inputs = surface_inputs(self.vehicle, self._state0)
+            if self.config.rho is None:  # the density of an atmosphere model, else ISA SL
+                inputs.append(shared(RHO, start=ISA_SEA_LEVEL_RHO, optional=True,
+                                     doc="air density at the vehicle (else 1.225 kg/m^3)"))
             extra = surface_outputs(self.vehicle)
             outputs += extra
             feed.update({s.name: True for s in extra})
-        return PluginSpec(inputs=inputs, outputs=outputs, feedthrough=feed,
+            if self.config.vehicle.mass is not None:
+                provides.append(MASS)
+        return PluginSpec(inputs=inputs, outputs=outputs, feedthrough=feed, provides=provides,
                           doc=self.doc_line())
+
+    def resources(self):
+        """``vehicle/mass``: the mass block of the engine's vehicle, where it has one."""
+        vehicle = self.config.vehicle
+        return {MASS.name: vehicle.mass} if vehicle is not None and vehicle.mass else {}
 
     def setup(self, ctx: SetupContext) -> None:
         self.ctx = ctx
@@ -80,22 +93,17 @@ class AeroEngine(Plugin):
                 center=ring.center, axis=ring.axis, n_azimuth=ring.n_azimuth,
                 n_layers=ring.n_layers)
             self.field.add(x, gamma, sigma, vol)
-        self.solver = VPMSolver(self.config.vpm, self.field)
+        self.solver = VPMSolver(self.config.vpm, self.field, freestream=self.config.freestream_N)
         self._published: np.ndarray | None = None
         self._inputs: dict[str, np.ndarray] = {}
         self.coupling = None
         if self.vehicle is not None:
             c = self.config
-            w = c.wake
-            self.coupling = SurfaceCoupling(self.vehicle, CouplingOptions(
-                rho=c.rho, u_inf_N=c.freestream_N, p_per_step=w.p_per_step, overlap=w.overlap,
-                sigma=w.sigma, sigma_surface=w.sigma_surface, shed_starting=w.shed_starting,
-                max_length=w.max_length, min_gamma=w.min_gamma,
-                relaxation=c.lattice.relaxation, core=c.lattice.core), self.solver)
-            ctx.shared["vehicle"] = self.vehicle
+            self.coupling = SurfaceCoupling(self.vehicle, c.wake, c.lattice, c.freestream_N,
+                                            self.solver)
         self._figures: dict = {}
         self._solved_tick = -1
-        self._driven = {name: name in ctx.signals for name in STATE_INPUTS}
+        self._driven = {name: name in ctx.connected for name in STATE_INPUTS}
 
     def initialize(self, t_ns: int) -> None:
         self._tick = 0
@@ -117,6 +125,12 @@ class AeroEngine(Plugin):
             vals["vehicle/q_NB"] = quat_integrate(s0.q_NB, vals["vehicle/omega_B"], t)
         return VehicleState(*(vals[n] for n in STATE_INPUTS))
 
+    def _rho(self) -> float:
+        """Air density at t_k [kg/m^3]: the config's, else the ``atmo/rho`` input."""
+        if self.config.rho is not None:
+            return float(self.config.rho)
+        return float(self._inputs.get(RHO, ISA_SEA_LEVEL_RHO))
+
     def _solve(self) -> None:
         """Steps 1-6 at the current tick (once)."""
         if self.coupling is None or self._solved_tick == self._tick:
@@ -125,8 +139,8 @@ class AeroEngine(Plugin):
         tilts = {s.name: float(self._inputs.get(f"vehicle/tilt/{s.name}", 0.0))
                  for s in self.vehicle.tilting}
         dt = to_s(self.ctx.dt_ns * self.ctx.period)
-        res = self.coupling.solve(to_s(self._t_ns), dt, state, tilts)
-        axes = wind_axes(state, np.asarray(self.config.freestream_N), self.config.rho,
+        res = self.coupling.solve(to_s(self._t_ns), dt, state, tilts, rho=self._rho())
+        axes = wind_axes(state, np.asarray(self.config.freestream_N), self._rho(),
                          self.config.reference_speed)
         self._figures = vehicle_figures(self.vehicle, state, res.lattice, res.gamma, res.loads,
                                         axes)

@@ -6,6 +6,7 @@ import numpy as np
 
 from vortexhub.core.bus import Signal
 from vortexhub.core.kinematics.vehicle import Vehicle, VehicleState
+from vortexhub.core.signals import shared, surface_signal, tilt_signal
 
 __all__ = ["STATE_INPUTS", "surface_inputs", "surface_outputs"]
 
@@ -13,50 +14,40 @@ STATE_INPUTS = ("vehicle/position_N", "vehicle/q_NB", "vehicle/v_N", "vehicle/om
 
 
 def surface_inputs(vehicle: Vehicle, default: VehicleState) -> list[Signal]:
-    """Optional vehicle-state and tilt inputs; unconnected ones hold the engine's default."""
+    """Optional vehicle-state, tilt and air-density inputs; unconnected ones hold the engine's
+    default (the configured state, tilt 0, the configured density)."""
     return [
-        Signal("vehicle/position_N", "m", (3,), frame="N", start=default.position_N,
-               optional=True, doc="reference point in the world frame"),
-        Signal("vehicle/q_NB", "1", (4,), start=default.q_NB, optional=True,
+        shared("vehicle/position_N", start=default.position_N, optional=True,
+               doc="reference point in the world frame"),
+        shared("vehicle/q_NB", start=default.q_NB, optional=True,
                doc="attitude quaternion, scalar first, B -> N"),
-        Signal("vehicle/v_N", "m/s", (3,), frame="N", start=default.v_N, optional=True,
+        shared("vehicle/v_N", start=default.v_N, optional=True,
                doc="velocity of the reference point"),
-        Signal("vehicle/omega_B", "rad/s", (3,), frame="B", start=default.omega_B,
-               optional=True, doc="body rates"),
-    ] + [Signal(f"vehicle/tilt/{s.name}", "rad", (), start=0.0, optional=True,
-                doc=f"tilt angle of system {s.name}") for s in vehicle.tilting]
+        shared("vehicle/omega_B", start=default.omega_B, optional=True, doc="body rates"),
+    ] + [tilt_signal(s.name, optional=True, doc=f"tilt angle of system {s.name}")
+         for s in vehicle.tilting]
 
 
 def surface_outputs(vehicle: Vehicle) -> list[Signal]:
     """Loads, coefficients, sectional arrays and lifting lines of every surface."""
-    out = [
-        Signal("aero/force_B", "N", (3,), frame="B", doc="aerodynamic force on the vehicle"),
-        Signal("aero/moment_B", "N*m", (3,), frame="B",
-               doc="aerodynamic moment about the reference point"),
-        Signal("aero/CL", doc="lift coefficient, whole vehicle (wind axes)"),
-        Signal("aero/CD", doc="drag coefficient, whole vehicle (wind axes)"),
-        Signal("aero/CY", doc="side-force coefficient, whole vehicle (wind axes)"),
-        Signal("aero/Cm", doc="pitching-moment coefficient about the reference point"),
-    ]
-    n_seg = 0
+    out = [shared(n) for n in ("aero/force_B", "aero/moment_B", "aero/CL", "aero/CD", "aero/CY",
+                               "aero/Cm")]
     for s in vehicle.surfaces:
         n, nm = s.mesh.n_span, s.name
-        n_seg += n * s.mesh.n_chord
-        out += [Signal(f"aero/{nm}/{c}", doc=f"{c} of surface {nm} (its own area and MAC)")
+        out += [surface_signal(nm, c, doc=f"{c} of surface {nm} (its own area and MAC)")
                 for c in ("CL", "CD", "CY", "Cm")]
         zeros = np.zeros(n)
         out += [
-            Signal(f"aero/{nm}/cl_span", "1", (n,), start=zeros,
-                   doc=f"sectional lift coefficient of {nm} (per unit span, q c)"),
-            Signal(f"aero/{nm}/cd_span", "1", (n,), start=zeros,
-                   doc=f"sectional drag coefficient of {nm} (induced + parasitic)"),
-            Signal(f"aero/{nm}/y_span", "m", (n,), start=s.mesh.eta_strip,
-                   doc=f"spanwise coordinate of the strip centres of {nm}"),
-            Signal(f"aero/{nm}/eta_span", "1", (n,), start=s.mesh.eta_strip / s.mesh.semispan,
-                   doc=f"strip centres of {nm} as 2y/b"),
-            Signal(f"aero/{nm}/gamma_span", "m^2/s", (n,), start=zeros,
-                   doc=f"circulation leaving each strip of {nm} at the trailing edge"),
+            surface_signal(nm, "cl_span", n, start=zeros,
+                           doc=f"sectional lift coefficient of {nm} (per unit span, q c)"),
+            surface_signal(nm, "cd_span", n, start=zeros,
+                           doc=f"sectional drag coefficient of {nm} (induced + parasitic)"),
+            surface_signal(nm, "y_span", n, start=s.mesh.eta_strip,
+                           doc=f"spanwise coordinate of the strip centres of {nm}"),
+            surface_signal(nm, "eta_span", n, start=s.mesh.eta_strip / s.mesh.semispan,
+                           doc=f"strip centres of {nm} as 2y/b"),
+            surface_signal(nm, "gamma_span", n, start=zeros,
+                           doc=f"circulation leaving each strip of {nm} at the trailing edge"),
         ]
-    out.append(Signal("aero/lifting_lines_N", "m", (-1, 2, 3), frame="N", start=None,
-                      doc="bound-vortex segments (ends a, b) of every ring"))
+    out.append(shared("aero/lifting_lines_N"))
     return out

@@ -6,8 +6,10 @@ plugins:
     use: jsbsim
     config:
       earth: flat                  # flat (non-rotating, clean checks) | wgs84 (JSBSim's Earth)
-      vehicle: vehicles/glider.yaml   # its `mass:` block (relative to the scenario's folder)
-      # or inline:  mass: {mass: 2.0, principal: [0.1, 0.2, 0.3]}
+      # mass properties, first found: inline `mass:`, the `mass:` block of a `vehicle:` file
+      # (relative to the scenario's folder; for runs without an engine vehicle), else the
+      # engine vehicle's `mass:` block (resource vehicle/mass, resolved by `check`)
+      mass: {mass: 2.0, principal: [0.1, 0.2, 0.3]}
       initial:
         altitude: 1000.0           # [m] above sea level
         euler: [0, 2deg, 0]        # roll, pitch, yaw [rad]
@@ -34,9 +36,10 @@ from pathlib import Path
 from typing import Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator, model_validator
+from pydantic import Field, ValidationInfo, field_validator, model_validator
 
 from vortexhub.adapters.jsbsim import INTEGRATORS, Integrators
+from vortexhub.core.config.base import StrictModel
 from vortexhub.core.config.mass import MassProperties
 from vortexhub.core.kinematics.timefunc import Quantity
 
@@ -48,11 +51,7 @@ Integrator = Literal[tuple(INTEGRATORS)]  # type: ignore[valid-type]
 Q3 = tuple[Quantity, Quantity, Quantity]
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
-
-class InitialSettings(_Strict):
+class InitialSettings(StrictModel):
     """Initial conditions; velocity by ``v_B``, ``v_N`` or ``airspeed`` + ``alpha`` + ``gamma``.
 
     Parameters
@@ -107,7 +106,7 @@ class InitialSettings(_Strict):
         return euler, (V * math.cos(a), 0.0, V * math.sin(a)), None
 
 
-class IntegratorSettings(_Strict):
+class IntegratorSettings(StrictModel):
     """JSBSim's integrator per state (``none euler trapezoidal ab2 ab3 ab4 ab5``; the rotational
     position also ``buss1 buss2 local_linearization``)."""
 
@@ -122,7 +121,7 @@ class IntegratorSettings(_Strict):
         return self
 
 
-class ContactSettings(_Strict):
+class ContactSettings(StrictModel):
     """A ground contact point (JSBSim BOGEY): position in B [m], spring [N/m], damping
     [N s/m]."""
 
@@ -133,7 +132,7 @@ class ContactSettings(_Strict):
     dynamic_friction: float = Field(0.5, ge=0)
 
 
-class GroundSettings(_Strict):
+class GroundSettings(StrictModel):
     """Ground handling: stop the run at an altitude, and optional contact points.
 
     Parameters
@@ -149,7 +148,7 @@ class GroundSettings(_Strict):
     contacts: list[ContactSettings] = Field(default_factory=list)
 
 
-class JSBSimConfig(_Strict):
+class JSBSimConfig(StrictModel):
     """The ``jsbsim`` plugin's settings (see the module docstring).
 
     ``release_time`` [s]: until then the bus loads are replaced by the hold loads that cancel

@@ -28,6 +28,7 @@ import numpy as np
 from vortexhub.core.bus import Plugin, PluginSpec, SetupContext, Signal, Status
 from vortexhub.core.bus.time import to_s
 from vortexhub.core.config.mass import MassProperties
+from vortexhub.core.signals import MASS, shared
 from vortexhub.plugins.jsbsim.config import JSBSimConfig
 
 __all__ = ["JSBSimPlugin"]
@@ -43,36 +44,27 @@ class JSBSimPlugin(Plugin):
     def spec(self) -> PluginSpec:
         c = self.config
         ins = [
-            Signal("aero/force_B", "N", (3,), frame="B", optional=True,
+            shared("aero/force_B", optional=True,
                    doc="aerodynamic force on the vehicle, body axes"),
-            Signal("aero/moment_B", "N*m", (3,), frame="B", optional=True,
+            shared("aero/moment_B", optional=True,
                    doc="aerodynamic moment about the reference point, body axes"),
-            Signal("aero/CL", "1", (), start=_NAN, optional=True, doc="vehicle lift coefficient"),
-            Signal("aero/CD", "1", (), start=_NAN, optional=True, doc="vehicle drag coefficient"),
+            shared("aero/CL", start=_NAN, optional=True, doc="vehicle lift coefficient"),
+            shared("aero/CD", start=_NAN, optional=True, doc="vehicle drag coefficient"),
         ]
         ins += [Signal(n, "N", (3,), frame="B", doc="extra force at the reference point")
                 for n in c.extra_forces]
         ins += [Signal(n, "N*m", (3,), frame="B", doc="extra moment") for n in c.extra_moments]
         euler0, _, _ = c.initial.resolved()
-        outs = [
-            Signal("vehicle/position_N", "m", (3,), frame="N",
-                   doc="position of the reference point relative to the start point, NED"),
-            Signal("vehicle/q_NB", "1", (4,), start=[1.0, 0.0, 0.0, 0.0],
-                   doc="attitude quaternion, scalar first, rotates B vectors into N"),
-            Signal("vehicle/euler", "rad", (3,), start=list(euler0),
-                   doc="roll, pitch, yaw (3-2-1)"),
-            Signal("vehicle/v_N", "m/s", (3,), frame="N", doc="velocity of the reference point"),
-            Signal("vehicle/omega_B", "rad/s", (3,), frame="B", doc="body rates p, q, r"),
-            Signal("fdm/alt", "m", (), doc="altitude of the reference point above sea level"),
-            Signal("fdm/v_B", "m/s", (3,), frame="B", doc="velocity of the CG, body axes"),
-            Signal("fdm/airspeed", "m/s", (), doc="true airspeed"),
-            Signal("fdm/alpha", "rad", (), doc="angle of attack"),
-            Signal("fdm/beta", "rad", (), doc="sideslip angle"),
-            Signal("fdm/gamma", "rad", (), doc="flight-path angle, positive climbing"),
-            Signal("atmo/rho", "kg/m^3", (), start=1.225,
-                   doc="standard-atmosphere density at the vehicle"),
-        ]
-        return PluginSpec(inputs=ins, outputs=outs, feedthrough=False, doc=self.doc_line())
+        outs = [shared("vehicle/position_N"), shared("vehicle/q_NB"),
+                shared("vehicle/euler", start=list(euler0)), shared("vehicle/v_N"),
+                shared("vehicle/omega_B"), shared("fdm/alt"), shared("fdm/v_B"),
+                shared("fdm/airspeed"), shared("fdm/alpha"), shared("fdm/beta"),
+                shared("fdm/gamma"),
+                shared("atmo/rho", doc="standard-atmosphere density at the vehicle")]
+        # mass properties: config.mass (or config.vehicle's mass block), else the engine's
+        requires = [] if c.mass is not None else [MASS]
+        return PluginSpec(inputs=ins, outputs=outs, feedthrough=False, requires=requires,
+                          doc=self.doc_line())
 
     # ----------------------------------------------------------------------------- lifecycle
     def setup(self, ctx: SetupContext) -> None:
@@ -95,20 +87,11 @@ class JSBSimPlugin(Plugin):
         self._const = np.array([*c.constant_force_B, *c.constant_moment_B], dtype=float)
 
     def _mass(self, ctx: SetupContext) -> MassProperties:
-        """Mass properties: the config's, else the shared vehicle's (``ctx.shared['vehicle']``)."""
+        """Mass properties: the config's (``mass``, or ``vehicle``'s mass block), else the
+        ``vehicle/mass`` resource (the engine's vehicle file), required in ``spec()``."""
         if self.config.mass is not None:
             return self.config.mass
-        vehicle = ctx.shared.get("vehicle")
-        mass = getattr(vehicle, "mass", None)
-        if mass is None and isinstance(vehicle, dict):
-            mass = vehicle.get("mass")
-        if isinstance(mass, dict):
-            mass = MassProperties.model_validate(mass)
-        if isinstance(mass, MassProperties):
-            return mass
-        raise ValueError(f"plugin '{self.name}' (jsbsim): no mass properties: give config.mass, "
-                         "config.vehicle (a vehicle file with a 'mass:' block), or a vehicle "
-                         "with a mass block in the engine")
+        return ctx.resources[MASS.name]
 
     def initialize(self, t_ns: int) -> None:
         from vortexhub.adapters.jsbsim_state import InitialState

@@ -78,7 +78,7 @@ class Peak(Observer):
     def summary(self):
         return {"x_max": self.peak, "t_last": -1.0}
 
-    def attach_summary(self, summary):
+    def on_summary(self, summary):
         assert not self.finalized
         Peak.seen_summary.append(summary)
 

@@ -207,7 +207,6 @@ class Engine(Plugin):
 def engine_installed(monkeypatch):
     eps = {"engine": EntryPoint("engine", f"{__name__}:Engine", registry.GROUP)}
     monkeypatch.setattr(registry, "available_plugins", lambda: dict(eps))
-    monkeypatch.setattr(loader_module, "_engine_model", lambda file: (EngineConfig, []))
 
 
 def test_engine_block_becomes_plugin_aero(tmp_path, engine_installed):

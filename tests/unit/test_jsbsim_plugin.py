@@ -11,9 +11,10 @@ import pytest
 from pydantic import ValidationError
 
 from vortexhub.adapters.jsbsim_aircraft import FLAT_RADIUS_FT, Units
-from vortexhub.core.bus import Bus, Plugin, PluginSpec, Signal, Status
+from vortexhub.core.bus import Bus, BusBuildError, Plugin, PluginSpec, Signal, Status
 from vortexhub.core.bus.harness import Recorder, drive
 from vortexhub.core.bus.time import to_ns
+from vortexhub.core.config.mass import MassProperties
 from vortexhub.plugins.jsbsim.config import JSBSimConfig
 from vortexhub.plugins.jsbsim.plugin import JSBSimPlugin
 
@@ -136,9 +137,19 @@ def test_config_errors_are_clear(tmp_path):
         JSBSimConfig.model_validate({"integrators": {"translational_rate": "buss2"}})
     with pytest.raises(ValidationError, match="wgs84 only"):
         JSBSimConfig.model_validate({"initial": {"latitude": 0.5}})
-    res = drive(JSBSimPlugin("fdm", {}), {}, steps=2, dt=0.01)
-    assert res.report.status == Status.FAILED
-    assert "no mass properties" in str(res.report.errors[0])
+    # no mass anywhere: refused when the bus is built (what `vortexhub check` does), not at setup
+    with pytest.raises(BusBuildError, match="requires resource 'vehicle/mass'"):
+        drive(JSBSimPlugin("fdm", {}), {}, steps=2, dt=0.01)
+
+
+def test_mass_from_the_vehicle_mass_resource():
+    """Without config.mass the plugin requires the ``vehicle/mass`` resource (the engine's
+    vehicle file provides it) and flies with it: same result as the inline mass."""
+    inline = drive(JSBSimPlugin("fdm", {"mass": MASS}), {}, steps=3, dt=0.01)
+    resource = drive(JSBSimPlugin("fdm", {}), {}, steps=3, dt=0.01,
+                     resources={"vehicle/mass": MassProperties.model_validate(MASS)})
+    assert resource.report.status == Status.OK
+    np.testing.assert_array_equal(resource.outputs["vehicle/v_N"], inline.outputs["vehicle/v_N"])
 
 
 def test_vehicle_file_mass_and_airspeed_initial_state(tmp_path):

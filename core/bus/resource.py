@@ -1,0 +1,107 @@
+"""Setup-time resources: typed objects one plugin provides and another requires.
+
+Signals carry values that change every tick. Some things a plugin needs are fixed for the
+whole run and known before it starts — the vehicle's mass properties that the engine's vehicle
+file holds and the flight dynamics need, for instance. Such a thing is a **resource**:
+
+- the provider declares it in ``PluginSpec.provides`` and returns its value from
+  :meth:`~vortexhub.core.bus.plugin.Plugin.resources` (pure, called at build, after ``spec``);
+- the consumer declares it in ``PluginSpec.requires`` and finds it in ``ctx.resources`` at
+  setup, which holds exactly the resources it declared (reading any other name is an error);
+- :meth:`~vortexhub.core.bus.scheduler.Bus.build` resolves every requirement before anything
+  runs: one provider per name, a value of the declared type, a provider for every required
+  (non-optional) resource. ``vortexhub check`` builds the bus, so "check OK" means the
+  resources are there.
+
+Resource names follow the signal names' ``group/quantity`` form (``vehicle/mass``); the
+shared ones are declared in :mod:`vortexhub.core.signals`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+__all__ = ["DeclaredView", "Resource"]
+
+
+@dataclass(frozen=True)
+class Resource:
+    """A typed setup-time object that one plugin provides and others may require.
+
+    Parameters
+    ----------
+    name : str
+        Global name, ``group/quantity`` (``vehicle/mass``).
+    type : type
+        Class every value must be an instance of.
+    optional : bool
+        For requirements: the consumer copes without it (it is then absent from
+        ``ctx.resources``).
+    doc : str
+        One line saying what the object is.
+    """
+
+    name: str
+    type: type
+    optional: bool = False
+    doc: str = ""
+
+    def __post_init__(self) -> None:
+        if not self.name or self.name.startswith("/") or self.name.endswith("/"):
+            raise ValueError(f"resource name {self.name!r}: expected 'group/quantity'")
+
+    def with_optional(self, optional: bool) -> Resource:
+        """The same resource, required (``False``) or optional (``True``)."""
+        return Resource(self.name, self.type, optional, self.doc)
+
+
+class DeclaredView(Mapping[str, Any]):
+    """Read-only mapping that holds only what a plugin declared, and says so when asked more.
+
+    Used for ``ctx.resources`` (the plugin's ``requires``) and for the values an observer sees
+    in its snapshot (its ``inputs``, unless it declared ``observe_all``). Looking up a name the
+    plugin did not declare raises a ``KeyError`` naming the plugin and the name.
+
+    Parameters
+    ----------
+    plugin : str
+        Name of the plugin the view is for.
+    kind : str
+        What the names are (``"resource"``, ``"signal"``), for the messages.
+    declared : iterable of str
+        The names the plugin declared.
+    values : Mapping
+        Values by name; those not declared are left out.
+    where : str
+        Where the plugin declares them (for the message), e.g. ``"spec().requires"``.
+    """
+
+    def __init__(self, plugin: str, kind: str, declared, values: Mapping[str, Any],
+                 where: str):
+        self._plugin, self._kind, self._where = plugin, kind, where
+        self._declared = frozenset(declared)
+        self._values = {k: v for k, v in values.items() if k in self._declared}
+
+    def __getitem__(self, name: str) -> Any:
+        if name not in self._declared:
+            shown = ", ".join(sorted(self._declared)[:8]) or "none"
+            raise KeyError(f"plugin '{self._plugin}' reads {self._kind} '{name}', which it did "
+                           f"not declare in {self._where} (declared: {shown})")
+        if name not in self._values:
+            raise KeyError(f"plugin '{self._plugin}': optional {self._kind} '{name}' is not "
+                           "provided in this run")
+        return self._values[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._values)
+
+    def __len__(self) -> int:
+        return len(self._values)
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._values
+
+    def __repr__(self) -> str:
+        return f"DeclaredView({self._plugin!r}, {self._kind}s={sorted(self._values)})"

@@ -1,0 +1,116 @@
+"""The shared signal catalogue: every signal and resource that more than one plugin names.
+
+A producer and its consumers must agree on a shared signal's unit, shape and frame; they agree
+by importing it from here instead of spelling it again. A plugin takes the declaration with
+:func:`shared` and may change only what is its own to choose: the start value, whether an input
+is optional, and the one-line ``doc``. Patterned names (one signal per tilting system or per
+surface) come from the functions below. ``docs/design.md`` §3 prints this table;
+``tests/contract/test_signal_catalogue.py`` keeps the two equal.
+
+Frames and units follow ``docs/design.md`` §4: SI, ``_N`` world (local NED), ``_B`` body
+(x forward, y right, z down, origin at the reference point).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+from vortexhub.core.bus.resource import Resource
+from vortexhub.core.bus.signal import Signal
+from vortexhub.core.config.mass import MassProperties
+
+__all__ = ["CATALOGUE", "MASS", "RESOURCES", "shared", "surface_signal", "tilt_signal"]
+
+#: Shared fixed-name signals, by name.
+CATALOGUE: dict[str, Signal] = {s.name: s for s in (
+    # vehicle state: published by the vehicle's driver (prescribed or jsbsim), read by the engine
+    Signal("vehicle/position_N", "m", (3,), frame="N",
+           doc="position of the reference point relative to the start point, NED"),
+    Signal("vehicle/q_NB", "1", (4,), start=[1.0, 0.0, 0.0, 0.0],
+           doc="attitude quaternion, scalar first, rotates B vectors into N"),
+    Signal("vehicle/euler", "rad", (3,), doc="roll, pitch, yaw (3-2-1)"),
+    Signal("vehicle/v_N", "m/s", (3,), frame="N", doc="velocity of the reference point"),
+    Signal("vehicle/omega_B", "rad/s", (3,), frame="B", doc="body rates p, q, r"),
+    # atmosphere: published by an atmosphere model (jsbsim), optional input of the engine
+    Signal("atmo/rho", "kg/m^3", (), start=1.225, doc="air density at the vehicle"),
+    # flight dynamics
+    Signal("fdm/alt", "m", (), doc="altitude of the reference point above sea level"),
+    Signal("fdm/v_B", "m/s", (3,), frame="B", doc="velocity of the CG, body axes"),
+    Signal("fdm/airspeed", "m/s", (), doc="true airspeed"),
+    Signal("fdm/alpha", "rad", (), doc="angle of attack"),
+    Signal("fdm/beta", "rad", (), doc="sideslip angle"),
+    Signal("fdm/gamma", "rad", (), doc="flight-path angle, positive climbing"),
+    # aero engine
+    Signal("aero/force_B", "N", (3,), frame="B", doc="aerodynamic force on the vehicle"),
+    Signal("aero/moment_B", "N*m", (3,), frame="B",
+           doc="aerodynamic moment about the reference point"),
+    Signal("aero/CL", "1", (), doc="lift coefficient, whole vehicle (wind axes)"),
+    Signal("aero/CD", "1", (), doc="drag coefficient, whole vehicle (wind axes)"),
+    Signal("aero/CY", "1", (),
+           doc="side-force coefficient, whole vehicle (wind axes)"),
+    Signal("aero/Cm", "1", (),
+           doc="pitching-moment coefficient about the reference point"),
+    Signal("aero/n_particles", "1", (), doc="number of particles in the field"),
+    Signal("aero/particles", "1", (-1, 7), frame="N", start=None,
+           doc="particle field rows: x, y, z [m], Γx, Γy, Γz [m^3/s], σ [m]"),
+    Signal("aero/lifting_lines_N", "m", (-1, 2, 3), frame="N", start=None,
+           doc="bound-vortex segments (ends a, b) of every ring"),
+)}
+
+#: Patterned shared signals: pattern -> (unit, shape, frame, doc); ``<n>`` is a length.
+PATTERNS: dict[str, tuple[str, tuple, str | None, str]] = {
+    "vehicle/tilt/<system>": ("rad", (), None, "tilt angle of a tilting system"),
+    "aero/<surface>/CL": ("1", (), None, "lift coefficient of a surface (its area and MAC)"),
+    "aero/<surface>/CD": ("1", (), None, "drag coefficient of a surface"),
+    "aero/<surface>/CY": ("1", (), None, "side-force coefficient of a surface"),
+    "aero/<surface>/Cm": ("1", (), None, "pitching-moment coefficient of a surface"),
+    "aero/<surface>/cl_span": ("1", ("n",), None, "sectional lift coefficient (q c)"),
+    "aero/<surface>/cd_span": ("1", ("n",), None, "sectional drag coefficient (q c)"),
+    "aero/<surface>/y_span": ("m", ("n",), None, "spanwise coordinate of the strip centres"),
+    "aero/<surface>/eta_span": ("1", ("n",), None, "strip centres as 2y/b"),
+    "aero/<surface>/gamma_span": ("m^2/s", ("n",), None,
+                                  "circulation leaving each strip at the trailing edge"),
+}
+
+#: Setup-time resource: the vehicle's mass properties (the engine's vehicle file provides
+#: it; free-flight dynamics require it when their own config gives none).
+MASS = Resource("vehicle/mass", MassProperties,
+                doc="mass, CG and inertia of the vehicle (a vehicle file's mass: block)")
+
+#: Shared resources, by name.
+RESOURCES: dict[str, Resource] = {MASS.name: MASS}
+
+_OWN = {"start", "optional", "doc"}
+
+
+def shared(name: str, **own: Any) -> Signal:
+    """The catalogue's declaration of ``name``, with the caller's start, optional or doc.
+
+    Raises
+    ------
+    KeyError
+        If ``name`` is not in the catalogue.
+    TypeError
+        If anything other than ``start``, ``optional`` and ``doc`` is changed.
+    """
+    wrong = set(own) - _OWN
+    if wrong:
+        raise TypeError(f"shared signal '{name}': only {sorted(_OWN)} may be set by a plugin "
+                        f"(got {sorted(wrong)}); unit, shape and frame are the catalogue's")
+    return dataclasses.replace(CATALOGUE[name], **own)
+
+
+def tilt_signal(system: str, **own: Any) -> Signal:
+    """``vehicle/tilt/<system>`` [rad]: the tilt angle of one tilting system."""
+    unit, shape, frame, doc = PATTERNS["vehicle/tilt/<system>"]
+    return Signal(f"vehicle/tilt/{system}", unit, shape, frame=frame,
+                  **{"start": 0.0, "doc": f"{doc} ({system})", **own})
+
+
+def surface_signal(surface: str, quantity: str, n_strips: int = 0, **own: Any) -> Signal:
+    """``aero/<surface>/<quantity>``: a coefficient, or a sectional array of ``n_strips``."""
+    unit, shape, frame, doc = PATTERNS[f"aero/<surface>/{quantity}"]
+    shape = tuple(n_strips if d == "n" else d for d in shape)
+    return Signal(f"aero/{surface}/{quantity}", unit, shape, frame=frame,
+                  **{"doc": f"{doc} ({surface})", **own})

@@ -1,0 +1,156 @@
+"""The run folder: its name, its log file, and the ``summary.json`` written at the end.
+
+``summary.json`` holds ``case``, ``config`` (the resolved scenario), ``figures`` (one flat dict
+merged from every plugin's ``summary()``), ``steps``, ``t_end_s``, ``wall_s``, ``status``,
+``reason``, ``plugins`` (status and message of each), ``errors``, ``run_dir``, ``started_utc``
+and ``vortexhub_version``. A figure key given by two plugins keeps the first plugin's value
+under the bare key and the later one as ``<plugin>/<key>``. Values are made JSON-safe (numpy
+scalars to numbers, arrays to lists, NaN and infinities to null).
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import json
+import logging
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+import vortexhub
+from vortexhub.core.bus import Bus, RunReport, Status
+from vortexhub.core.config import Scenario
+
+__all__ = ["RunResult", "RunLog", "collect_figures", "json_safe", "make_run_dir",
+           "summary_of", "write_summary"]
+
+
+@dataclass
+class RunResult:
+    """What a run leaves: its folder, the bus report and the summary written."""
+
+    run_dir: Path
+    report: RunReport
+    summary: dict
+
+    @property
+    def exit_code(self) -> int:
+        """0 for OK, WARNING and TERMINATE; 1 for FAILED."""
+        return 1 if self.report.status >= Status.FAILED else 0
+
+    @property
+    def figures(self) -> dict:
+        """The case's figures (``summary["figures"]``)."""
+        return self.summary["figures"]
+
+
+def json_safe(value: Any) -> Any:
+    """Convert numpy values, tuples and non-finite floats into strict-JSON values."""
+    if isinstance(value, Mapping):
+        return {str(k): json_safe(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [json_safe(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return json_safe(value.tolist())
+    if isinstance(value, np.generic):
+        return json_safe(value.item())
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, Path):
+        return str(value)
+    if value is None or isinstance(value, bool | int | float | str):
+        return value
+    return str(value)
+
+
+def make_run_dir(name: str, out: str | Path | None = None, root: str | Path = "runs",
+                 now: _dt.datetime | None = None) -> Path:
+    """Create and return the run folder: ``out``, or ``<root>/<name>-<UTC stamp>/``.
+
+    A second run within the same second gets ``-2``, ``-3`` ... appended.
+    """
+    if out is not None:
+        path = Path(out)
+        path.mkdir(parents=True, exist_ok=True)
+        return path
+    now = now or _dt.datetime.now(_dt.UTC)
+    stem = f"{name}-{now.strftime('%Y%m%dT%H%M%SZ')}"
+    path = Path(root) / stem
+    n = 1
+    while True:
+        try:
+            path.mkdir(parents=True, exist_ok=False)
+            return path
+        except FileExistsError:
+            n += 1
+            path = Path(root) / f"{stem}-{n}"
+
+
+class RunLog:
+    """``run.log`` in the run folder: warnings and errors of the plugins while it is open."""
+
+    def __init__(self, run_dir: Path):
+        self.handler = logging.FileHandler(run_dir / "run.log", encoding="utf-8", delay=True)
+        self.handler.setFormatter(
+            logging.Formatter("%(asctime)s %(levelname)s %(name)s: %(message)s"))
+        self.log = logging.getLogger("vortexhub")
+        self.log.addHandler(self.handler)
+        if self.log.level == logging.NOTSET or self.log.level > logging.INFO:
+            self.log.setLevel(logging.INFO)
+
+    def close(self) -> None:
+        """Detach and close the file handler (idempotent)."""
+        if self.handler is not None:
+            self.log.removeHandler(self.handler)
+            self.handler.close()
+            self.handler = None
+
+
+def collect_figures(bus: Bus) -> tuple[dict, dict[str, str]]:
+    """Every plugin's ``summary()`` merged into one dict; failures by plugin name."""
+    figures: dict[str, Any] = {}
+    failures: dict[str, str] = {}
+    for name, plugin in bus.plugins.items():
+        try:
+            found = plugin.summary() or {}
+        except Exception as exc:  # noqa: BLE001 - one plugin's summary must not lose the run
+            failures[name] = f"summary() failed: {type(exc).__name__}: {exc}"
+            continue
+        for key, value in dict(found).items():
+            key = str(key)
+            figures[key if key not in figures else f"{name}/{key}"] = json_safe(value)
+    return figures, failures
+
+
+def summary_of(scenario: Scenario, report: RunReport, figures: dict, failures: dict,
+               run_dir: Path, started: str) -> dict:
+    """The contents of ``summary.json`` (JSON-safe)."""
+    plugins = {name: r.to_dict() for name, r in report.plugins.items()}
+    for name, why in failures.items():
+        plugins[name]["message"] = "; ".join(m for m in (plugins[name]["message"], why) if m)
+    return json_safe({
+        "case": scenario.case,
+        "config": scenario.resolved(),
+        "figures": figures,
+        "steps": report.steps,
+        "t_end_s": report.t_end_s,
+        "wall_s": report.wall_s,
+        "status": report.status.name,
+        "reason": report.reason,
+        "plugins": plugins,
+        "errors": [str(e) for e in report.errors],
+        "run_dir": str(run_dir.resolve()),
+        "started_utc": started,
+        "vortexhub_version": vortexhub.__version__,
+    })
+
+
+def write_summary(run_dir: Path, summary: dict) -> Path:
+    """Write ``summary.json`` (strict JSON, indented) and return its path."""
+    path = run_dir / "summary.json"
+    path.write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n", encoding="utf-8")
+    return path

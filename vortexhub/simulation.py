@@ -1,0 +1,279 @@
+"""A scenario run from Python, step by step: the same bus and run folder as ``vortexhub run``.
+
+```python
+import vortexhub
+
+sim = vortexhub.Simulation("swept_wing", ["run.steps=20"])   # every config problem at once
+sim.run_until(0.02)                      # compute every tick up to t = 0.02 s
+print(sim.t, sim["aero/CL"])             # time of the latest outputs [s], a signal's value
+result = sim.finish()                    # summary.json, run.mcap closed; a RunResult
+```
+
+What a run does, in order::
+
+    scenario = load_scenario(source, overrides)        # ConfigError: every problem at once
+    bus      = build_bus(scenario)                     # plugins created, wiring and resources
+                                                       #   checked (ConfigError), no folder yet
+    start:   run folder (out, or runs/<name>-<UTC stamp>/), run.log, bus.start()
+             [restart: bus.restore(load_checkpoint(file))]
+    step:    bus.step() per base tick (outputs at t_k, observers, do_step to t_k+1)
+             [every checkpoint_every ticks: checkpoint.pkl in the run folder]
+    finish:  summary() of every plugin -> figures; on_summary(summary) of every plugin;
+             finalize every plugin (reverse order); summary.json
+
+A ``KeyboardInterrupt`` during :meth:`Simulation.run` still finalizes every plugin and writes
+``summary.json`` with status ``FAILED`` and reason ``interrupted``. The CLI's ``vortexhub run``
+is ``Simulation(...).run(progress)``.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import time
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from vortexhub.core.bus import Bus, BusBuildError, Connection, Plugin, RunReport, Signal
+from vortexhub.core.bus.checkpoint import load_checkpoint, save_checkpoint
+from vortexhub.core.config import ConfigError, ConfigProblem, Scenario, load_scenario
+from vortexhub.rundir import (
+    RunLog,
+    RunResult,
+    collect_figures,
+    make_run_dir,
+    summary_of,
+    write_summary,
+)
+
+__all__ = ["CHECKPOINT_FILE", "Simulation", "build_bus"]
+
+Progress = Callable[[int, int, Mapping[str, np.ndarray]], None]
+CHECKPOINT_FILE = "checkpoint.pkl"
+
+
+def build_bus(scenario: Scenario, run_dir: Path | None = None) -> Bus:
+    """Instantiate the scenario's plugins and build (wire and check) the bus.
+
+    Raises
+    ------
+    ConfigError
+        If a plugin cannot be created, the wiring is wrong or a required resource has no
+        provider (every problem at once).
+    """
+    plugins: list[Plugin] = []
+    problems: list[ConfigProblem] = []
+    for name, entry in scenario.plugins.items():
+        try:
+            plugins.append(entry.cls(name, entry.config))
+        except Exception as exc:  # noqa: BLE001 - reported with the scenario's other problems
+            problems.append(ConfigProblem(scenario.file, entry.key_path,
+                                          f"cannot create plugin '{entry.use}': "
+                                          f"{type(exc).__name__}: {exc}"))
+    if problems:
+        raise ConfigError(problems)
+    connections = [Connection(c.source, c.to, c.delay, c.start) for c in scenario.connect]
+    bus = Bus(plugins, scenario.run.dt_ns, scenario.run.n_steps, connections,
+              periods={n: e.period for n, e in scenario.plugins.items() if e.period},
+              on_error={n: e.on_error for n, e in scenario.plugins.items()},
+              run_dir=run_dir, case=scenario.case)
+    try:
+        bus.build()
+    except BusBuildError as exc:
+        raise ConfigError([ConfigProblem(scenario.file, "", p) for p in exc.problems]) from exc
+    return bus
+
+
+class Simulation:
+    """One run of a scenario, driven from Python.
+
+    Parameters
+    ----------
+    source : str, pathlib.Path, Mapping or Scenario
+        A scenario file, a packaged scenario's name, a mapping with a scenario file's keys, or
+        a scenario from :func:`vortexhub.load_scenario`.
+    overrides : sequence of str
+        ``KEY=VALUE`` overrides (``run.steps=20``), as ``--set`` on the command line.
+    out : path, optional
+        Run folder (default ``<runs_root>/<name>-<UTC stamp>/``), made at :meth:`start`.
+    runs_root : path
+        Parent of the default run folders.
+    base_dir : path, optional
+        For a mapping: the folder its relative file names resolve against.
+    checkpoint_every : int, optional
+        Write ``checkpoint.pkl`` in the run folder every this many ticks (replaced each time).
+    restart : path, optional
+        A checkpoint file of the same scenario: the run continues from its tick.
+
+    Raises
+    ------
+    ConfigError
+        Every problem of the scenario, its plugins' configs and its wiring, before anything
+        runs (the same report as ``vortexhub check``).
+    """
+
+    def __init__(self, source: str | Path | Mapping | Scenario, overrides: Sequence[str] = (),
+                 *, out: str | Path | None = None, runs_root: str | Path = "runs",
+                 base_dir: str | Path | None = None, checkpoint_every: int | None = None,
+                 restart: str | Path | None = None):
+        if isinstance(source, Scenario):
+            if overrides:
+                raise ValueError("overrides apply when loading; pass the file or mapping")
+            self.scenario = source
+        else:
+            self.scenario = load_scenario(source, overrides, base_dir=base_dir)
+        if checkpoint_every is not None and checkpoint_every < 1:
+            raise ValueError(f"checkpoint_every must be >= 1 (got {checkpoint_every})")
+        self._restart_state = None
+        if restart is not None:  # read and checked before anything is made
+            self._restart_state = load_checkpoint(restart, config=self.scenario.resolved())
+        self.bus = build_bus(self.scenario)
+        self.out, self.runs_root = out, runs_root
+        self.checkpoint_every = checkpoint_every
+        self.run_dir: Path | None = None
+        self.result: RunResult | None = None
+        self._log: RunLog | None = None
+        self._wall0 = 0.0
+        self._started = ""
+
+    # ------------------------------------------------------------------ clock and values
+    @property
+    def dt(self) -> float:
+        """Base time step [s]."""
+        return self.bus.dt_ns / 1e9
+
+    @property
+    def tick(self) -> int:
+        """The next tick to compute (0 before the first step)."""
+        return self.bus.tick
+
+    @property
+    def t(self) -> float | None:
+        """Time of the latest computed outputs, :attr:`values` [s]; None before the first."""
+        return None if self.bus.tick == 0 else (self.bus.tick - 1) * self.dt
+
+    @property
+    def t_end(self) -> float:
+        """Time of the last tick of the run [s]."""
+        return self.bus.steps * self.dt
+
+    @property
+    def done(self) -> bool:
+        """Whether the run has ended (last tick computed, or a plugin stopped it)."""
+        return self.bus.done
+
+    @property
+    def signals(self) -> dict[str, Signal]:
+        """Every signal on the bus, by name (unit, shape, frame, doc)."""
+        return self.bus.signals
+
+    @property
+    def values(self) -> Mapping[str, np.ndarray]:
+        """Every signal's value at :attr:`t` (read-only arrays)."""
+        return dict(self.bus.values)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        """The value of signal ``name`` at :attr:`t`."""
+        if name not in self.bus.signals:
+            known = ", ".join(sorted(self.bus.signals)[:12])
+            raise KeyError(f"no signal '{name}' on this bus (some of them: {known}, ...)")
+        return self.bus.values[name]
+
+    # ------------------------------------------------------------------ running
+    def start(self) -> Path:
+        """Make the run folder and set up every plugin (done by the first step if needed)."""
+        if self.run_dir is not None:
+            return self.run_dir
+        self._wall0 = time.perf_counter()
+        self._started = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
+        self.run_dir = make_run_dir(self.scenario.name, self.out, self.runs_root)
+        self.bus.run_dir = self.run_dir
+        self._log = RunLog(self.run_dir)
+        self.bus.start()
+        if self._restart_state is not None and not self.bus.done:
+            self.bus.restore(self._restart_state)
+        return self.run_dir
+
+    def step(self, n: int = 1) -> float | None:
+        """Compute ``n`` base ticks (fewer if the run ends); return :attr:`t` [s]."""
+        self._check_open()
+        self.start()
+        for _ in range(n):
+            if self.bus.done:
+                break
+            self.bus.step()
+            if self.checkpoint_every and self.bus.tick % self.checkpoint_every == 0 \
+                    and not self.bus.done:
+                self.save_checkpoint()
+        return self.t
+
+    def run_until(self, t_s: float) -> float | None:
+        """Compute every tick up to time ``t_s`` [s] (within half a step); return :attr:`t`."""
+        self._check_open()
+        self.start()
+        last = int(np.floor(t_s / self.dt + 0.5))
+        while not self.bus.done and self.bus.tick <= last:
+            self.step()
+        return self.t
+
+    def run(self, progress: Progress | None = None) -> RunResult:
+        """Run to the end and :meth:`finish`; ``progress(tick, t_ns, values)`` after each tick."""
+        self._check_open()
+        try:
+            self.start()
+            while not self.bus.done:
+                self.step()
+                if progress is not None:
+                    k = self.bus.tick - 1
+                    progress(k, k * self.bus.dt_ns, self.bus.values)
+        except KeyboardInterrupt:  # Ctrl-C: still summarise and finalize, report FAILED
+            self.bus.interrupt()
+        return self.finish()
+
+    def save_checkpoint(self, path: str | Path | None = None) -> Path:
+        """Write the run's state between ticks (default ``<run folder>/checkpoint.pkl``)."""
+        self._check_open()
+        self.start()
+        path = Path(path) if path is not None else self.run_dir / CHECKPOINT_FILE
+        return save_checkpoint(path, self.bus.checkpoint(), config=self.scenario.resolved())
+
+    def finish(self) -> RunResult:
+        """End the run: figures, ``on_summary``, finalize every plugin, ``summary.json``."""
+        if self.result is not None:
+            return self.result
+        self.start()
+        collected: dict[str, Any] = {"figures": {}, "failures": {}}
+
+        def before_finalize(report: RunReport) -> None:
+            figures, failures = collect_figures(self.bus)
+            collected.update(figures=figures, failures=failures)
+            summary = summary_of(self.scenario, report, figures, failures, self.run_dir,
+                                 self._started)
+            for name, plugin in self.bus.plugins.items():
+                try:
+                    plugin.on_summary(summary)
+                except Exception as exc:  # noqa: BLE001 - one hook must not lose the run
+                    failures[name] = f"on_summary() failed: {type(exc).__name__}: {exc}"
+
+        try:
+            report = self.bus.close(self._wall0, before_finalize)
+            summary = summary_of(self.scenario, report, collected["figures"],
+                                 collected["failures"], self.run_dir, self._started)
+            write_summary(self.run_dir, summary)
+        finally:
+            self._log.close()
+        self.result = RunResult(self.run_dir, report, summary)
+        return self.result
+
+    def __enter__(self) -> Simulation:
+        return self
+
+    def __exit__(self, *exc_info) -> None:
+        if self.result is None and self.run_dir is not None:
+            self.finish()
+
+    def _check_open(self) -> None:
+        if self.result is not None:
+            raise RuntimeError("this simulation has finished; make a new Simulation")
