@@ -128,3 +128,63 @@ def test_bus_with_an_unsupported_participant_refuses_with_its_name(tmp_path):
     assert float(bus.values["test/count"]) == 1.0 and bus.tick == 2
     assert np.isfinite(bus.values["aero/particles"]).all()
     bus.finalize("completed")
+
+
+def test_jsbsim_restart_by_replay_is_bit_for_bit(tmp_path):
+    """``plugins/jsbsim/checkpoint.py`` wired into the plugin as its docstring says: the restart
+    replays the recorded FDM calls and then runs on exactly as the uninterrupted run."""
+    pytest.importorskip("jsbsim")
+    from vortexhub.plugins.jsbsim import checkpoint as jsb
+    from vortexhub.plugins.jsbsim.plugin import JSBSimPlugin
+
+    class Journaled(JSBSimPlugin):
+        def setup(self, ctx):
+            super().setup(ctx)
+            self.fdm = jsb.Journal(self.fdm)
+
+        def checkpoint(self):
+            return jsb.checkpoint(self)
+
+        def restore(self, state):
+            jsb.restore(self, state)
+
+    class Loads(FixedInputs):
+        def checkpoint(self):
+            return self.tick
+
+        def restore(self, state):
+            self.tick = state
+
+    def loads(k, t):
+        return {"aero/force_B": np.array([np.sin(3 * t), 0.1 * k, -15.0 + np.cos(t)]),
+                "aero/moment_B": np.array([0.01, 0.02 * np.sin(5 * t), 0.0])}
+
+    signals = [Signal("aero/force_B", "N", (3,), frame="B"),
+               Signal("aero/moment_B", "N*m", (3,), frame="B")]
+    cfg = {"mass": {"mass": 2.0, "principal": [0.1, 0.2, 0.3]},
+           "initial": {"altitude": 500.0, "v_B": [20.0, 0.0, 1.0]}}
+
+    def bus():
+        b = Bus([Loads("loads", signals, loads, 0.01), Journaled("fdm", cfg)], 10_000_000, 200)
+        b.build()
+        return b
+
+    ref = bus()
+    ref.run()
+    first = bus()
+    first.start()
+    for _ in range(80):
+        first.step()
+    path = save_checkpoint(tmp_path / "fdm.ckpt", first.checkpoint())
+    first.finalize("checkpointed")
+    again = bus()
+    again.start()
+    again.restore(load_checkpoint(path))
+    _to_end(again)
+    assert _figures(again) == _figures(ref)
+    assert vars(again.plugins["fdm"]._state).keys() == vars(ref.plugins["fdm"]._state).keys()
+    for k, v in vars(ref.plugins["fdm"]._state).items():
+        assert np.array_equal(getattr(again.plugins["fdm"]._state, k), v)
+    again.finalize("completed")
+    with pytest.raises(CheckpointError, match="JSBSim cannot be rewound"):
+        again.restore(load_checkpoint(path))
