@@ -33,8 +33,10 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
-__all__ = ["FORMAT_VERSION", "CheckpointError", "load_checkpoint", "mismatch",
-           "save_checkpoint"]
+from vortexhub.core.bus.plugin import Plugin, PluginSpec, Role
+
+__all__ = ["FORMAT_VERSION", "CheckpointError", "load_checkpoint", "mismatch", "plugin_states",
+           "restore_plugins", "save_checkpoint", "unsupported"]
 
 FORMAT_VERSION = 1
 _MAGIC = "vortexhub-checkpoint"
@@ -148,6 +150,56 @@ def mismatch(state: Mapping[str, Any], *, case: str, dt_ns: int,
         problems.append(f"participants differ: checkpoint {sorted(have)}, this run "
                         f"{sorted(want)}")
     return problems
+
+
+def unsupported(plugins: Mapping[str, Plugin], specs: Mapping[str, PluginSpec]) -> list[str]:
+    """One line per participant whose class does not implement ``checkpoint()``."""
+    return [f"plugin '{n}' ({type(p).__name__}) does not support checkpoints"
+            for n, p in plugins.items() if specs[n].role == Role.PARTICIPANT
+            and type(p).checkpoint is Plugin.checkpoint]
+
+
+def plugin_states(plugins: Mapping[str, Plugin], specs: Mapping[str, PluginSpec],
+                  order: Iterable[str]) -> tuple[dict, dict, list[str]]:
+    """``checkpoint()`` of every plugin, in order: (participants, observers, skipped observers).
+
+    Raises
+    ------
+    CheckpointError
+        Naming every participant without a checkpoint (nothing in the plugins is changed).
+    """
+    problems = unsupported(plugins, specs)
+    parts: dict[str, Any] = {}
+    obs: dict[str, Any] = {}
+    skipped: list[str] = []
+    for name in order:
+        participant = specs[name].role == Role.PARTICIPANT
+        if participant and type(plugins[name]).checkpoint is Plugin.checkpoint:
+            continue
+        try:
+            state = plugins[name].checkpoint()
+        except NotImplementedError as exc:
+            if participant:
+                problems.append(f"plugin '{name}' ({type(plugins[name]).__name__}): {exc}")
+            else:
+                skipped.append(name)
+            continue
+        (parts if participant else obs)[name] = state
+    if problems:
+        raise CheckpointError(problems, "this run cannot be checkpointed")
+    return parts, obs, skipped
+
+
+def restore_plugins(plugins: Mapping[str, Plugin], order: Iterable[str],
+                    states: Mapping[str, Any]) -> None:
+    """``restore()`` every plugin of ``order`` that has a state; a failure is a CheckpointError."""
+    for name in order:
+        if name in states:
+            try:
+                plugins[name].restore(states[name])
+            except Exception as exc:
+                raise CheckpointError([f"plugin '{name}': restore() raised "
+                                       f"{type(exc).__name__}: {exc}"], "restore failed") from exc
 
 
 def _comparable(config: Mapping[str, Any]) -> dict:

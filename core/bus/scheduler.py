@@ -56,7 +56,13 @@ from typing import Any
 import numpy as np
 
 from vortexhub.core.bus.checkpoint import FORMAT_VERSION as CHECKPOINT_FORMAT
-from vortexhub.core.bus.checkpoint import CheckpointError, mismatch
+from vortexhub.core.bus.checkpoint import (
+    CheckpointError,
+    mismatch,
+    plugin_states,
+    restore_plugins,
+    unsupported,
+)
 from vortexhub.core.bus.graph import Connection, Wiring, resolve
 from vortexhub.core.bus.plugin import Observer, Plugin, PluginSpec, Role, SetupContext, Snapshot
 from vortexhub.core.bus.resource import DeclaredView
@@ -398,9 +404,7 @@ class Bus:
         ``canGetAndSetFMUstate``): ``checkpoint()`` right after ``start()`` checks it all.
         """
         assert self.wiring is not None, "call build() first"
-        return [f"plugin '{n}' ({type(p).__name__}) does not support checkpoints"
-                for n, p in self.plugins.items() if self.specs[n].role == Role.PARTICIPANT
-                and type(p).checkpoint is Plugin.checkpoint]
+        return unsupported(self.plugins, self.specs)
 
     def checkpoint(self) -> dict:
         """The whole run's state between ticks, as plain picklable data (copies).
@@ -418,27 +422,7 @@ class Bus:
             Naming every participant that cannot give its state (before anything is lost).
         """
         assert getattr(self, "_ordered", None) is not None, "call start() first"
-        problems = self.checkpoint_problems()
-        parts: dict[str, Any] = {}
-        obs: dict[str, Any] = {}
-        skipped: list[str] = []
-        static = {n for n, p in self.plugins.items() if type(p).checkpoint is Plugin.checkpoint}
-        for name in self._ordered:
-            participant = self.specs[name].role == Role.PARTICIPANT
-            if participant and name in static:
-                continue
-            try:
-                st = self.plugins[name].checkpoint()
-            except NotImplementedError as exc:
-                if participant:
-                    problems.append(f"plugin '{name}' ({type(self.plugins[name]).__name__}): "
-                                    f"{exc}")
-                else:
-                    skipped.append(name)
-                continue
-            (parts if participant else obs)[name] = st
-        if problems:
-            raise CheckpointError(problems, "this run cannot be checkpointed")
+        parts, obs, skipped = plugin_states(self.plugins, self.specs, self._ordered)
         return {
             "format": CHECKPOINT_FORMAT, "tick": self.tick, "dt_ns": self.dt_ns,
             "steps": self.steps, "case": self.case,
@@ -483,15 +467,7 @@ class Bus:
         self._disabled = set(state["disabled"])
         self.errors = [PluginError(p, m, k, t, RuntimeError(msg))
                        for p, m, k, t, msg in state["errors"]]
-        saved = {**state["plugins"], **state["observers"]}
-        for name in self._ordered:
-            if name in saved:
-                try:
-                    self.plugins[name].restore(saved[name])
-                except Exception as exc:
-                    raise CheckpointError([f"plugin '{name}': restore() raised "
-                                           f"{type(exc).__name__}: {exc}"],
-                                          "restore failed") from exc
+        restore_plugins(self.plugins, self._ordered, {**state["plugins"], **state["observers"]})
         self._stop = None
         self._abort = False
 

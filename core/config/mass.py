@@ -32,7 +32,9 @@ from __future__ import annotations
 from typing import Annotated, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field, model_validator
+
+from vortexhub.core.config.base import StrictModel
 
 __all__ = ["BoxMass", "MassComponent", "MassProperties", "PointMass", "inertia_tensor"]
 
@@ -52,7 +54,7 @@ def _parallel_axis(mass: float, r: np.ndarray) -> np.ndarray:
     return mass * (float(r @ r) * np.eye(3) - np.outer(r, r))
 
 
-class PointMass(BaseModel):
+class PointMass(StrictModel):
     """A point mass (optionally with its own inertia about its centre).
 
     Parameters
@@ -65,7 +67,6 @@ class PointMass(BaseModel):
         Own inertia about its centre, body axes [kg m^2] (default 0).
     """
 
-    model_config = ConfigDict(extra="forbid")
     type: Literal["point"] = "point"
     mass: float = Field(gt=0)
     position_B: Vec3
@@ -80,7 +81,7 @@ class PointMass(BaseModel):
         return np.zeros((3, 3)) if self.inertia_B is None else np.asarray(self.inertia_B, float)
 
 
-class BoxMass(BaseModel):
+class BoxMass(StrictModel):
     """A solid homogeneous box aligned with the body axes.
 
     Parameters
@@ -93,7 +94,6 @@ class BoxMass(BaseModel):
         Edge lengths along x, y, z [m], >= 0.
     """
 
-    model_config = ConfigDict(extra="forbid")
     type: Literal["box"] = "box"
     mass: float = Field(gt=0)
     center_B: Vec3
@@ -113,7 +113,7 @@ class BoxMass(BaseModel):
 MassComponent = Annotated[PointMass | BoxMass, Field(discriminator="type")]
 
 
-class MassProperties(BaseModel):
+class MassProperties(StrictModel):
     """Mass, CG and inertia of a rigid vehicle (see the module docstring for the forms).
 
     Parameters
@@ -133,7 +133,6 @@ class MassProperties(BaseModel):
         not be given.
     """
 
-    model_config = ConfigDict(extra="forbid")
     mass: float | None = Field(None, gt=0)
     cg_B: Vec3 | None = None
     inertia_B: Mat3 | None = None

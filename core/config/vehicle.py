@@ -29,8 +29,9 @@ from pathlib import Path
 from typing import Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator, model_validator
+from pydantic import Field, ValidationInfo, field_validator, model_validator
 
+from vortexhub.core.config.base import StrictModel
 from vortexhub.core.config.mass import MassProperties
 from vortexhub.core.geometry.airfoil import Polar, load_polar_csv, neuralfoil_polar
 from vortexhub.core.geometry.wing import WingGeometry, mesh_wing
@@ -41,10 +42,6 @@ __all__ = ["AirfoilConfig", "ReferenceConfig", "SurfaceConfig", "TiltConfig", "V
            "build_vehicle", "resolve_data_path"]
 
 Vec3 = tuple[float, float, float]
-
-
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
 
 
 def resolve_data_path(path: str, base_dir: str | Path | None = None) -> Path:
@@ -74,7 +71,7 @@ def resolve_data_path(path: str, base_dir: str | Path | None = None) -> Path:
     raise ValueError(f"file {path!r} not found (looked in: {', '.join(str(t) for t in tried)})")
 
 
-class AirfoilConfig(_Strict):
+class AirfoilConfig(StrictModel):
     """Section polar for the parasitic drag: a CSV file or NeuralFoil for a named airfoil.
 
     Parameters
@@ -118,7 +115,7 @@ class AirfoilConfig(_Strict):
         return neuralfoil_polar(self.neuralfoil, self.reynolds)
 
 
-class SurfaceConfig(_Strict):
+class SurfaceConfig(StrictModel):
     """One trapezoidal lifting surface (see :class:`vortexhub.core.geometry.wing.WingGeometry`).
 
     Lengths [m], angles [deg]; ``position_B`` is the root leading edge in the body frame.
@@ -163,7 +160,7 @@ class SurfaceConfig(_Strict):
             position_B=self.position_B, orientation_deg=self.orientation_deg)
 
 
-class TiltConfig(_Strict):
+class TiltConfig(StrictModel):
     """A tilting system: surfaces rotating about a body-fixed hinge by ``vehicle/tilt/<name>``.
 
     Parameters
@@ -189,7 +186,7 @@ class TiltConfig(_Strict):
         return self
 
 
-class ReferenceConfig(_Strict):
+class ReferenceConfig(StrictModel):
     """Reference values of the vehicle coefficients (default: from the first surface)."""
 
     area: float | None = Field(default=None, gt=0, description="[m^2]")
@@ -198,7 +195,7 @@ class ReferenceConfig(_Strict):
     point_B: Vec3 = (0.0, 0.0, 0.0)
 
 
-class VehicleConfig(_Strict):
+class VehicleConfig(StrictModel):
     """Surfaces, tilting systems and reference values of a vehicle."""
 
     name: str = "vehicle"

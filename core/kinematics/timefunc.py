@@ -35,7 +35,9 @@ from collections.abc import Callable
 from typing import Annotated, Any, Literal, Union
 
 import numpy as np
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, PrivateAttr, model_validator
+from pydantic import BeforeValidator, ConfigDict, Field, PrivateAttr, model_validator
+
+from vortexhub.core.config.base import FrozenStrictModel
 
 __all__ = [
     "ExpressionError",
@@ -277,8 +279,8 @@ Quantity = Annotated[float, BeforeValidator(parse_quantity)]
 # ------------------------------------------------------------------------------------- models
 
 
-class _Fn(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+class _Fn(FrozenStrictModel):
+    """Base of the time functions: immutable, strict (``vortexhub.core.config.base``)."""
 
     def value(self, t):
         """Value at ``t`` [s]."""
@@ -303,8 +305,7 @@ class Constant(_Fn):
     type: Literal["constant"] = "constant"
     value_: Quantity = Field(alias="value")
 
-    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True,
-                              serialize_by_alias=True)
+    model_config = ConfigDict(serialize_by_alias=True)
 
     def _dual(self, t):
         return self.value_, 0.0

@@ -40,9 +40,10 @@ import zipfile
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationInfo, model_validator
+from pydantic import Field, PrivateAttr, ValidationInfo, model_validator
 
 from vortexhub.adapters.fmi import INTEGER_TYPES, REAL_TYPES, ModelInfo, model_info
+from vortexhub.core.config.base import StrictModel
 from vortexhub.core.kinematics.timefunc import TimeFunction
 from vortexhub.plugins.fmu import units
 from vortexhub.plugins.fmu.build import SHIPPED, model_description_text
@@ -55,15 +56,13 @@ KNOWN_SHAPES: dict[str, tuple[int, ...]] = {
 }
 
 
-class SignalMap(BaseModel):
+class SignalMap(StrictModel):
     """How one FMU variable meets one bus signal (or one component of it).
 
     An input may instead follow a time function (``function:``, see
     :mod:`vortexhub.core.kinematics.timefunc`); with ``signal:`` as well, the function's value
     is also published on the bus under that name (a set point shown in the log).
     """
-
-    model_config = ConfigDict(extra="forbid")
 
     signal: str | None = Field(None, description="bus signal name")
     function: TimeFunction | None = Field(None, description="inputs: a function of time")
@@ -102,10 +101,8 @@ class SignalMap(BaseModel):
         return KNOWN_SHAPES.get(self.signal, ())
 
 
-class StepResponseConfig(BaseModel):
+class StepResponseConfig(StrictModel):
     """Report step-response figures of two mapped FMU inputs in ``summary.json``."""
-
-    model_config = ConfigDict(extra="forbid")
 
     setpoint: str = Field(description="FMU input holding the set point")
     measurement: str = Field(description="FMU input holding the measured value")
@@ -113,10 +110,8 @@ class StepResponseConfig(BaseModel):
                                  "the last change of the set point)")
 
 
-class FMUConfig(BaseModel):
+class FMUConfig(StrictModel):
     """Config of one FMU on the bus (see the module docstring for an example)."""
-
-    model_config = ConfigDict(extra="forbid")
 
     fmu: str = Field(description="path of a .fmu, or a shipped FMU: " + ", ".join(SHIPPED))
     fmi_version: Literal[2, 3] = Field(2, description="shipped FMUs: which FMI version")

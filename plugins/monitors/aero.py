@@ -28,17 +28,18 @@ from collections import deque
 from pathlib import Path
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator
+from pydantic import Field, ValidationInfo, field_validator
 
 from vortexhub.core.bus import Observer, PluginSpec, Role, SetupContext, Signal, Snapshot
 from vortexhub.core.bus.time import to_s
+from vortexhub.core.config.base import StrictModel
 
 SPAN_COORDINATES = ("eta_span", "y_span", "span_y", "eta", "y", "s_span", "r_span")
 _VECTORS = ("aero/force_B", "aero/moment_B")
 _SURFACE_ARRAY = re.compile(r"^aero/([^/]+)/([^/]+)$")
 
 
-class SpanwiseReference(BaseModel):
+class SpanwiseReference(StrictModel):
     """Measured sectional data to compare a surface's spanwise distribution with.
 
     Parameters
@@ -59,7 +60,6 @@ class SpanwiseReference(BaseModel):
         Legend label of the measured points.
     """
 
-    model_config = ConfigDict(extra="forbid")
     surface: str
     quantity: str = "cl_span"
     file: str
@@ -92,7 +92,7 @@ class SpanwiseReference(BaseModel):
         return tab[self.x_column][keep], tab[self.y_column][keep]
 
 
-class Spectrum(BaseModel):
+class Spectrum(StrictModel):
     """The dominant frequency of a recorded scalar (figure ``<signal>_dominant_hz``).
 
     Parameters
@@ -103,12 +103,11 @@ class Spectrum(BaseModel):
         Only samples at t >= ``after`` [s] are used (skip the start transient).
     """
 
-    model_config = ConfigDict(extra="forbid")
     signal: str
     after: float = Field(0.0, ge=0.0)
 
 
-class AeroMonitorConfig(BaseModel):
+class AeroMonitorConfig(StrictModel):
     """``config:`` block of the aero monitor.
 
     Parameters
@@ -133,7 +132,6 @@ class AeroMonitorConfig(BaseModel):
         Hann-windowed, zero-padded history) becomes a figure.
     """
 
-    model_config = ConfigDict(extra="forbid")
     last_fraction: float = Field(0.1, gt=0.0, le=1.0)
     plots: bool = True
     csv: bool = True

@@ -22,13 +22,14 @@ Figures (``summary()``):
 from __future__ import annotations
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 
 from vortexhub.core.bus import Observer, PluginSpec, Role, Signal, Snapshot
+from vortexhub.core.config.base import StrictModel
 from vortexhub.core.vpm.init_fields import saffman_constant
 
 
-class VortexRingMonitorConfig(BaseModel):
+class VortexRingMonitorConfig(StrictModel):
     """``config:`` block of the ring monitor.
 
     Parameters
@@ -41,7 +42,6 @@ class VortexRingMonitorConfig(BaseModel):
         Fraction of the samples left out at the start of the speed fit, in [0, 1).
     """
 
-    model_config = ConfigDict(extra="forbid")
     n_rings: int = Field(1, ge=1)
     ranges: list[tuple[int, int]] | None = None
     skip_fraction: float = Field(0.25, ge=0.0, lt=1.0)

@@ -44,10 +44,11 @@ from __future__ import annotations
 import re
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from vortexhub.core.bus import Plugin, PluginSpec, SetupContext, Signal
 from vortexhub.core.bus.time import to_s
+from vortexhub.core.config.base import StrictModel
 from vortexhub.core.kinematics.frames import (
     omega_B_from_euler_rates,
     quat_from_euler,
@@ -67,19 +68,17 @@ def _zero():
     return time_function(0.0)
 
 
-class PrescribedSignal(BaseModel):
+class PrescribedSignal(StrictModel):
     """An extra scalar signal published from a time function."""
 
-    model_config = ConfigDict(extra="forbid")
     function: TimeFunction
     unit: str = "1"
     doc: str = ""
 
 
-class PrescribedConfig(BaseModel):
+class PrescribedConfig(StrictModel):
     """``config:`` block of the ``prescribed`` plugin (see the module docstring)."""
 
-    model_config = ConfigDict(extra="forbid")
     velocity_N: Vector3 | None = None
     position_N: Vector3 | None = None
     position_N0: tuple[Quantity, Quantity, Quantity] | None = None

@@ -22,20 +22,19 @@ from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field, model_validator
 
 from vortexhub.core.bus.plugin import Plugin, PluginSpec, SetupContext
 from vortexhub.core.bus.signal import Signal
 from vortexhub.core.bus.status import Status
 from vortexhub.core.bus.time import to_ns
+from vortexhub.core.config.base import StrictModel
 
 _BUS_OWNED = "bus/health/"
 
 
-class ReplayConfig(BaseModel):
+class ReplayConfig(StrictModel):
     """``config:`` of a ``replay`` plugin."""
-
-    model_config = ConfigDict(extra="forbid")
 
     file: Path = Field(description="the run.mcap to read (or its run folder)")
     signals: list[str] = Field(min_length=1, description="recorded signal names or globs")
