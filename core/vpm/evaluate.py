@@ -2,12 +2,19 @@
 
 Every caller (the VPM solver, the engine's control points, probes) goes through ``evaluate``;
 the choice between the O(N²) direct sum (``vortexhub.core.vpm.direct``) and the fast summation
-(``vortexhub.core.vpm.fast``) is made here and only here, from ``EvaluatorSettings``:
+(``vortexhub.core.vpm.fast``) is made here and only here (:func:`choose`), from
+``EvaluatorSettings``:
 
 - ``mode="direct"``: always the direct sum.
-- ``mode="fast"``: always the fast evaluator, at relative accuracy ``accuracy``.
-- ``mode="auto"``: fast when targets x sources exceed the square of the crossover
-  (``crossover_n``, or the measured ``vortexhub.core.vpm.fast.CROSSOVER_N``), else direct.
+- ``mode="fast"``: the fast evaluator, at relative accuracy ``accuracy``.
+- ``mode="auto"``: fast when targets x sources reach the square of the crossover
+  (:func:`crossover_n`: ``crossover_n`` of the settings, or the measured
+  ``vortexhub.core.vpm.fast.crossover.CROSSOVER_N``) and both number at least
+  ``MIN_FAST_SIDE``, else direct.
+- Probes (velocity at points other than the particles, such as the lattice's control points):
+  the direct sum up to ``PROBE_DIRECT_PAIRS`` target-source pairs in ``auto`` and ``fast``
+  mode too, since a few hundred points against the field cost less as M N pairs than the
+  trees over the whole field; above that the rules above apply.
 
 ``precision`` picks the pair loops' arithmetic: ``auto`` = direct in float64, the FMM near field
 as ``vortexhub.core.vpm.fast.fmm.near_precision`` decides; ``float64``/``float32`` for both.
@@ -15,48 +22,58 @@ as ``vortexhub.core.vpm.fast.fmm.near_precision`` decides; ``float64``/``float32
 
 from __future__ import annotations
 
-import importlib
-
 import numpy as np
 
 from vortexhub.core.config.vpm import EvaluatorSettings
 from vortexhub.core.vpm import direct
+from vortexhub.core.vpm.fast import fmm
+from vortexhub.core.vpm.fast.crossover import CROSSOVER_N
+
+__all__ = ["MIN_FAST_SIDE", "PROBE_DIRECT_PAIRS", "choose", "crossover_n", "evaluate"]
+
+#: Fewest targets and fewest sources for which ``auto`` considers the fast evaluator.
+MIN_FAST_SIDE = 64
+#: Target-source pairs up to which a probe evaluation (points that are not the particles,
+#: velocity only) uses the direct sum whatever the mode, except ``direct`` which always does.
+PROBE_DIRECT_PAIRS = 50_000_000
 
 
-def _fast_module():
-    try:
-        return importlib.import_module("vortexhub.core.vpm.fast.fmm")
-    except ImportError:
-        return None
-
-
-def crossover_n(settings: EvaluatorSettings) -> int | None:
-    """Number of sources above which ``auto`` uses the fast evaluator (None: never)."""
+def crossover_n(settings: EvaluatorSettings) -> int:
+    """Particle count N_c of ``auto``: the settings' ``crossover_n``, else the measured one."""
     if settings.crossover_n is not None:
         return settings.crossover_n
-    try:
-        fast = importlib.import_module("vortexhub.core.vpm.fast")
-    except ImportError:
-        return None
-    return getattr(fast, "CROSSOVER_N", None)
+    return CROSSOVER_N
 
 
-def choose(n_sources: int, settings: EvaluatorSettings, n_targets: int | None = None) -> str:
+def choose(n_sources: int, settings: EvaluatorSettings, n_targets: int | None = None,
+           probes: bool = False) -> str:
     """``"direct"`` or ``"fast"`` for ``n_targets`` points (default: the sources themselves).
 
+    Parameters
+    ----------
+    n_sources : int
+        Number of inducing particles N.
+    settings : EvaluatorSettings
+    n_targets : int, optional
+        Number of evaluation points M (default N, the particles themselves).
+    probes : bool
+        The targets are points other than the particles (velocity only): up to
+        ``PROBE_DIRECT_PAIRS`` pairs they are summed directly in every mode.
+
+    Notes
+    -----
     In ``auto`` mode the direct cost grows as M N and the fast one as M + N; the crossover
     N_c was measured with M = N, so the fast evaluator is used when M N >= N_c² and both M and
-    N are at least 64 (a few control points in a large field stay direct).
+    N are at least ``MIN_FAST_SIDE`` (a few control points in a large field stay direct).
     """
-    if settings.mode == "direct":
+    m = n_sources if n_targets is None else n_targets
+    if settings.mode == "direct" or (probes and m * n_sources <= PROBE_DIRECT_PAIRS):
         return "direct"
     if settings.mode == "fast":
         return "fast"
     nc = crossover_n(settings)
-    if nc is None:
-        return "direct"
-    m = n_sources if n_targets is None else n_targets
-    return "fast" if m * n_sources >= nc * nc and min(m, n_sources) >= 64 else "direct"
+    return "fast" if m * n_sources >= nc * nc and min(m, n_sources) >= MIN_FAST_SIDE \
+        else "direct"
 
 
 def evaluate(source, kernel_id: int, settings: EvaluatorSettings | None = None,
@@ -102,12 +119,9 @@ def evaluate(source, kernel_id: int, settings: EvaluatorSettings | None = None,
         J = np.zeros((m, 3, 3)) if out_J is None else out_J
         J[...] = 0.0
         return u, J
-    if choose(len(sx), settings, len(tx)) == "fast":
-        fast = _fast_module()
-        if fast is None:
-            raise RuntimeError("evaluator mode 'fast' asked for, but vortexhub.core.vpm.fast "
-                               "is not available")
-        u, J = fast.induced_velocity_gradient_fast(
+    probes = targets_x is not None and not gradient
+    if choose(len(sx), settings, len(tx), probes=probes) == "fast":
+        u, J = fmm.induced_velocity_gradient_fast(
             tx, sx, sg, ss, kernel_id, target_sigma=target_sigma, out_u=out_u, out_J=out_J,
             skip_self=skip_self, accuracy=settings.accuracy, precision=settings.precision)
         return u, (J if gradient else None)

@@ -6,7 +6,8 @@ from pydantic import ValidationError
 
 from vortexhub.core.config.vpm import EvaluatorSettings, VPMSettings
 from vortexhub.core.vpm import direct
-from vortexhub.core.vpm.evaluate import choose, evaluate
+from vortexhub.core.vpm.evaluate import PROBE_DIRECT_PAIRS, choose, crossover_n, evaluate
+from vortexhub.core.vpm.fast import CROSSOVER_N
 from vortexhub.core.vpm.field import ParticleField
 from vortexhub.core.vpm.kernels import GAUSSIAN_ERF
 
@@ -16,6 +17,18 @@ def test_choose():
     assert choose(10, EvaluatorSettings(mode="fast")) == "fast"
     assert choose(99, EvaluatorSettings(mode="auto", crossover_n=100)) == "direct"
     assert choose(101, EvaluatorSettings(mode="auto", crossover_n=100)) == "fast"
+    # auto: M N >= N_c^2, and at least 64 of each; the measured N_c by default
+    auto = EvaluatorSettings(mode="auto")
+    n = crossover_n(auto)
+    assert n == CROSSOVER_N
+    assert choose(2 * n, auto) == "fast" and choose(n // 2, auto) == "direct"
+    assert choose(100 * n, auto, n_targets=500) == "fast"
+    assert choose(100 * n, auto, n_targets=10) == "direct"
+    # probes (points that are not the particles) stay direct up to PROBE_DIRECT_PAIRS pairs
+    assert choose(100 * n, auto, n_targets=500, probes=True) == "direct"
+    assert choose(10 ** 4, EvaluatorSettings(mode="fast"), n_targets=200, probes=True) == "direct"
+    big = PROBE_DIRECT_PAIRS // 200 + 1
+    assert choose(big, auto, n_targets=200, probes=True) == "fast"
 
 
 def test_evaluate_field_and_arrays_agree_with_direct():

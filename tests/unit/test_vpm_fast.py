@@ -13,11 +13,10 @@ import pytest
 from vortexhub.core.vpm import kernels
 from vortexhub.core.vpm.direct import induced_velocity_gradient as direct
 from vortexhub.core.vpm.fast import (
-    crossover_n,
+    CROSSOVER_N,
     fmm_settings,
     induced_velocity_fast,
     induced_velocity_gradient_fast,
-    use_fast,
 )
 from vortexhub.core.vpm.fast.clouds import wake_cloud
 
@@ -166,10 +165,7 @@ def test_bad_input_is_reported():
 
 def test_settings_and_crossover():
     assert fmm_settings(1e-3)[0] < fmm_settings(1e-6)[0]
-    n = crossover_n()
-    assert n > 100
-    assert use_fast(2 * n, 2 * n) and not use_fast(n // 2, n // 2)
-    assert use_fast(500, 100 * n) and not use_fast(10, 100 * n)
+    assert CROSSOVER_N > 100  # the rule that uses it: tests/unit/test_vpm_evaluate.py
 
 
 def test_velocity_only_wrapper():

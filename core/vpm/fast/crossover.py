@@ -1,8 +1,9 @@
 """Crossover particle count between the direct sum and the FMM, measured on this machine.
 
-``crossover_n()`` returns the figure measured by ``benchmarks/vpm_fast.py`` (function
-:func:`measure_crossover`), recorded here with the machine and the date; the VPM's
-``mode: auto`` uses the direct sum below it and the FMM above. Re-measure with
+``CROSSOVER_N`` is the figure measured by ``benchmarks/vpm_fast.py`` (function
+:func:`measure_crossover`; the machine and the date: docs/theory_fast.md). The rule that uses it
+(``mode: auto``: the direct sum below it, the FMM above) lives in
+:func:`vortexhub.core.vpm.evaluate.choose` only. Re-measure with
 ``python benchmarks/vpm_fast.py --crossover-only`` on other hardware and update the constant.
 """
 
@@ -10,29 +11,10 @@ import time
 
 import numpy as np
 
-# Measured 2026-12-13 ~14:10 UTC on the 2-core AMD EPYC (znver1, AVX2), quiet (load ~1-2),
-# wake-like cloud, Gaussian-erf kernel, u and grad u, accuracy 1e-4 (so the FMM's near field is
-# float32), leaf size 96, against the float64 direct.induced_velocity_gradient: 503 and 447 in
-# two runs of measure_crossover(sizes=(125, ..., 2000), repeat=5) (N = 500: direct 2.4 ms,
-# fast 2.2-2.5 ms; N = 1000: 9-10 ms vs 4-5 ms); the benchmark's own run gave 301. Below ~1000
-# the FMM is a few leaves of float32 near field, so most of its lead there is float32's.
-# Earlier: 1750 (float64 near field, leaf 64, load 3-5). Re-measure after changing a kernel.
+# Measured with measure_crossover on the wake-like cloud, Gaussian-erf kernel, u and grad u,
+# accuracy 1e-4, against the float64 direct sum; the machine, the date and the runs are in
+# docs/theory_fast.md ("Choosing direct or fast"). Re-measure after changing a kernel.
 CROSSOVER_N = 480
-
-
-def crossover_n():
-    """Particle count above which the FMM is faster than the direct sum (measured) [1]."""
-    return CROSSOVER_N
-
-
-def use_fast(n_targets, n_sources):
-    """True when the FMM is expected to beat the direct sum for M targets and N sources.
-
-    The direct cost grows as M N, the FMM's as M + N; the crossover was measured with
-    M = N, so the rule is M N >= crossover_n()^2 (and at least a few hundred of each).
-    """
-    m, n = int(n_targets), int(n_sources)
-    return m * n >= CROSSOVER_N * CROSSOVER_N and min(m, n) >= 64
 
 
 def _best_time(fn, repeat):
