@@ -18,18 +18,17 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field
 
+from vortexhub.core.config.base import StrictModel
 from vortexhub.core.config.vehicle import VehicleConfig
 from vortexhub.core.config.vpm import VPMSettings
 
 Vec3 = tuple[float, float, float]
 
 
-class RingField(BaseModel):
+class RingField(StrictModel):
     """A vortex ring discretised into particles (``vortexhub.core.vpm.init_fields``)."""
-
-    model_config = ConfigDict(extra="forbid")
 
     type: Literal["ring"] = "ring"
     radius: float = Field(gt=0, description="ring radius R [m]")
@@ -41,7 +40,7 @@ class RingField(BaseModel):
     n_layers: int = Field(default=1, ge=0)
 
 
-class StateSettings(BaseModel):
+class StateSettings(StrictModel):
     """Vehicle state used when no plugin publishes ``vehicle/*`` (constant in time).
 
     Parameters
@@ -56,15 +55,13 @@ class StateSettings(BaseModel):
         [rad/s]
     """
 
-    model_config = ConfigDict(extra="forbid")
-
     position_N: Vec3 = (0.0, 0.0, 0.0)
     euler_deg: Vec3 = (0.0, 0.0, 0.0)
     v_N: Vec3 = (0.0, 0.0, 0.0)
     omega_B: Vec3 = (0.0, 0.0, 0.0)
 
 
-class WakeSettings(BaseModel):
+class WakeSettings(StrictModel):
     """Shedding of the surfaces' wake into the particle field.
 
     Parameters
@@ -89,8 +86,6 @@ class WakeSettings(BaseModel):
         [m^2/s].
     """
 
-    model_config = ConfigDict(extra="forbid")
-
     p_per_step: int = Field(default=1, ge=1, le=10)
     overlap: float = Field(default=2.0, gt=0)
     sigma: float | None = Field(default=None, gt=0)
@@ -100,7 +95,7 @@ class WakeSettings(BaseModel):
     min_gamma: float = Field(default=0.0, ge=0)
 
 
-class LatticeSettings(BaseModel):
+class LatticeSettings(StrictModel):
     """Vortex-lattice solve.
 
     Parameters
@@ -111,16 +106,34 @@ class LatticeSettings(BaseModel):
         Core of the lattice's vortex segments relative to their length [1].
     """
 
-    model_config = ConfigDict(extra="forbid")
-
     relaxation: float = Field(default=1.0, gt=0, le=1)
     core: float = Field(default=1e-6, gt=0, lt=0.5)
 
 
-class EngineSettings(BaseModel):
-    """The aero engine: VPM wake, vehicle and lifting surfaces, initial fields, output rates."""
+class EngineSettings(StrictModel):
+    """The aero engine: VPM wake, vehicle and lifting surfaces, initial fields, output rate.
 
-    model_config = ConfigDict(extra="forbid")
+    Parameters
+    ----------
+    rho : float
+        Air density [kg/m^3].
+    freestream_N : tuple of 3 float
+        Uniform wind [m/s], the one freestream of the scenario: the lifting surfaces see it and
+        the VPM convects the wake (and the initial fields) with it.
+    reference_speed : float, optional
+        Speed for the coefficients [m/s] (default: the airspeed).
+    state : StateSettings
+        Vehicle state where no plugin publishes ``vehicle/*``.
+    vehicle : VehicleConfig, optional
+        Surfaces and reference; without it the engine runs the VPM alone.
+    wake, lattice : WakeSettings, LatticeSettings
+    vpm : VPMSettings
+    initial_field : list of RingField
+    particles_every : int
+        Publish the particle field ``aero/particles`` every this many ticks [ticks], >= 1 (in
+        between it holds the last field). The one rate of the particle output: the MCAP
+        logger records each field the engine publishes, the ring monitor samples them.
+    """
 
     rho: float = Field(default=1.225, gt=0, description="air density [kg/m^3]")
     freestream_N: Vec3 = (0.0, 0.0, 0.0)
@@ -135,16 +148,3 @@ class EngineSettings(BaseModel):
     initial_field: list[RingField] = Field(default_factory=list)
     particles_every: int = Field(default=1, ge=1,
                                  description="publish aero/particles every N ticks")
-
-    @model_validator(mode="after")
-    def _one_freestream(self) -> EngineSettings:
-        """The wake is convected by the same freestream the surfaces see."""
-        vpm_u = self.vpm.freestream_N
-        if vpm_u is None:
-            if any(self.freestream_N):
-                self.vpm = self.vpm.model_copy(update={"freestream_N": self.freestream_N})
-        elif tuple(vpm_u) != tuple(self.freestream_N):
-            raise ValueError(f"vpm.freestream_N {list(vpm_u)} differs from freestream_N "
-                             f"{list(self.freestream_N)}; give the freestream once, as "
-                             "engine.freestream_N")
-        return self

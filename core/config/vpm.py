@@ -18,12 +18,14 @@ The equations and the meaning of each choice are in ``docs/theory_vpm.md``.
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field, model_validator
+
+from vortexhub.core.config.base import StrictModel
 
 
-class EvaluatorSettings(BaseModel):
+class EvaluatorSettings(StrictModel):
     """How the particle field's u and ∇u are evaluated (``vortexhub.core.vpm.evaluate``).
 
     Parameters
@@ -45,15 +47,13 @@ class EvaluatorSettings(BaseModel):
         ~1e-6 (erf; singular ~1e-5 from its close pairs). See docs/theory_fast.md.
     """
 
-    model_config = ConfigDict(extra="forbid")
-
     mode: Literal["auto", "direct", "fast"] = "auto"
     accuracy: float = Field(default=1e-4, gt=0.0, lt=1.0)
     crossover_n: int | None = Field(default=None, ge=1)
     precision: Literal["auto", "float64", "float32"] = "auto"
 
 
-class VPMSettings(BaseModel):
+class VPMSettings(StrictModel):
     """Numerical scheme of the viscous vortex particle method (after FLOWVPM).
 
     Parameters
@@ -89,11 +89,10 @@ class VPMSettings(BaseModel):
     blowup_growth : float
         The run stops (``VPMBlowUp``) when max|Γ| grows by more than this factor in one step.
     evaluator : EvaluatorSettings
-    freestream_N : tuple of 3 float, optional
-        Uniform freestream velocity [m/s] (a function of time can be given to the solver).
-    """
 
-    model_config = ConfigDict(extra="forbid")
+    The freestream is not a VPM setting: the engine's ``engine.freestream_N`` is passed to
+    the solver (``VPMSolver(settings, field, freestream)``).
+    """
 
     kernel: Literal["singular", "gaussian", "gaussian_erf", "winckelmans"] = "gaussian_erf"
     formulation: Literal["classic", "reformulated"] = "reformulated"
@@ -111,7 +110,14 @@ class VPMSettings(BaseModel):
     max_particles: int = Field(default=2_000_000, ge=1)
     blowup_growth: float = Field(default=10.0, gt=1.0)
     evaluator: EvaluatorSettings = Field(default_factory=EvaluatorSettings)
-    freestream_N: tuple[float, float, float] | None = None
+
+    @model_validator(mode="before")
+    @classmethod
+    def _freestream_moved(cls, data: Any) -> Any:
+        if isinstance(data, dict) and "freestream_N" in data:
+            raise ValueError("freestream_N is not a VPM setting: give the freestream once, as "
+                             "engine.freestream_N (the surfaces and the wake see the same)")
+        return data
 
     @model_validator(mode="after")
     def _check(self) -> VPMSettings:

@@ -35,32 +35,11 @@ from vortexhub.core.aero.biot_savart import segments_velocity
 from vortexhub.core.aero.forces import StripLoads, lattice_loads
 from vortexhub.core.aero.lattice import Lattice, build_lattice, te_closure_segments, with_segments
 from vortexhub.core.aero.shedding import trailing_particles, unsteady_particles, wake_gap
-from vortexhub.core.config.vpm import EvaluatorSettings
+from vortexhub.core.config.engine import LatticeSettings, WakeSettings
 from vortexhub.core.kinematics.systems import kinematic_velocity
 from vortexhub.core.kinematics.vehicle import Vehicle, VehicleState
-from vortexhub.core.vpm.evaluate import evaluate
 
-__all__ = ["DIRECT_PAIRS", "CouplingOptions", "SurfaceCoupling", "SurfaceStep"]
-
-DIRECT_PAIRS = 50_000_000  # target-source pairs up to which the direct sum is used
-_DIRECT = EvaluatorSettings(mode="direct")
-
-
-@dataclass(frozen=True)
-class CouplingOptions:
-    """Numbers of the coupling (see ``vortexhub.core.config.engine``)."""
-
-    rho: float = 1.225
-    u_inf_N: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    p_per_step: int = 1
-    overlap: float = 2.0
-    sigma: float | None = None
-    sigma_surface: float | None = None
-    shed_starting: bool = True
-    max_length: float | None = None
-    min_gamma: float = 0.0
-    relaxation: float = 1.0
-    core: float = 1e-6
+__all__ = ["SurfaceCoupling", "SurfaceStep"]
 
 
 @dataclass
@@ -88,19 +67,29 @@ class SurfaceStep:
 class SurfaceCoupling:
     """The vehicle's lifting surfaces and their shedding into a VPM particle field.
 
+    The numbers come from the engine's config models, unchanged (their defaults and meaning:
+    ``vortexhub.core.config.engine``).
+
     Parameters
     ----------
     vehicle : Vehicle
-    options : CouplingOptions
+    wake : WakeSettings
+        Shedding (``engine.wake``).
+    lattice : LatticeSettings
+        Vortex-lattice solve (``engine.lattice``).
+    freestream_N : (3,) array-like
+        Uniform wind [m/s] (``engine.freestream_N``, the one the solver convects with).
     solver : vortexhub.core.vpm.solver.VPMSolver
         Its ``field`` receives the shed particles.
     """
 
-    def __init__(self, vehicle: Vehicle, options: CouplingOptions, solver):
+    def __init__(self, vehicle: Vehicle, wake: WakeSettings, lattice: LatticeSettings,
+                 freestream_N, solver):
         self.vehicle = vehicle
-        self.opt = options
+        self.wake = wake
+        self.lattice_settings = lattice
         self.solver = solver
-        self.u_inf = np.asarray(options.u_inf_N, dtype=float)
+        self.u_inf = np.asarray(freestream_N, dtype=float)
         self._names = vehicle.surface_names
         self._eta = [s.mesh.eta_nodes for s in vehicle.surfaces]
         self._chords = [s.mesh.chord_strip for s in vehicle.surfaces]
@@ -112,42 +101,48 @@ class SurfaceCoupling:
         self.nodes_prev: list[np.ndarray] | None = None
         self.last: SurfaceStep | None = None
         ref = vehicle.reference
-        self.sigma_surface = options.sigma_surface or 0.05 * ref.span
+        self.sigma_surface = wake.sigma_surface or 0.05 * ref.span
 
     def lattice(self, nodes: list[np.ndarray]) -> Lattice:
         """Lattice of node arrays (one per surface, vehicle order)."""
         return build_lattice(nodes, self._names, self._eta, self._chords, self._shed,
-                             eps=self.opt.core)
+                             eps=self.lattice_settings.core)
 
     def _field_velocity(self, targets: np.ndarray) -> np.ndarray:
-        """Velocity of the particle field at the lattice's points [m/s].
+        """Velocity of the particle field at the lattice's points [m/s] (no freestream).
 
-        A few hundred targets against N particles: the direct sum (M N pairs) is cheaper than
-        building the fast evaluator's trees over the whole field, so it is used up to
-        ``DIRECT_PAIRS`` pairs; above that the solver's own evaluator settings apply.
+        These are probes of the field: ``vortexhub.core.vpm.evaluate.choose`` sums a few
+        hundred of them directly against the field.
         """
-        field = self.solver.field
-        if field.n == 0:
+        if self.solver.field.n == 0:
             return np.zeros_like(targets)
-        if targets.shape[0] * field.n <= DIRECT_PAIRS:
-            u, _ = evaluate(field, self.solver.kernel_id, _DIRECT, targets_x=targets,
-                            gradient=False)
-            return u
         return self.solver.induced_velocity(targets)
 
     def _add(self, x, gamma, length) -> int:
         if x.shape[0] == 0:
             return 0
-        if self.opt.sigma is not None:
-            sigma = np.full(x.shape[0], self.opt.sigma)
+        if self.wake.sigma is not None:
+            sigma = np.full(x.shape[0], self.wake.sigma)
         else:
-            sigma = np.maximum(self.opt.overlap * length, 1e-9)
+            sigma = np.maximum(self.wake.overlap * length, 1e-9)
         self.solver.field.add(x, gamma, sigma)
         return x.shape[0]
 
     def solve(self, t: float, dt: float, state: VehicleState,
-              tilts: dict[str, float] | None = None) -> SurfaceStep:
-        """Steps 1-6 at t_k for a vehicle state and tilt angles [rad] (see module docstring)."""
+              tilts: dict[str, float] | None = None, *, rho: float) -> SurfaceStep:
+        """Steps 1-6 at t_k (see module docstring).
+
+        Parameters
+        ----------
+        t, dt : float
+            Time t_k and step [s].
+        state : VehicleState
+            Vehicle state at t_k.
+        tilts : dict of str to float, optional
+            Angles of the tilting systems [rad].
+        rho : float
+            Air density at t_k [kg/m^3] (the engine's: its config or ``atmo/rho``).
+        """
         nodes = self.vehicle.place(state, tilts)
         first = self.nodes_prev is None
         if first:
@@ -160,14 +155,14 @@ class SurfaceCoupling:
         g_prev = self.gamma_prev if self.gamma_prev is not None else np.zeros(lat.n_elem)
         gap = wake_gap(lat.te, lat_prev.te, self.u_inf, dt)
         if not first:
-            x, g, ln = trailing_particles(lat, g_prev, gap, self.opt.p_per_step,
-                                          self.opt.min_gamma)
+            x, g, ln = trailing_particles(lat, g_prev, gap, self.wake.p_per_step,
+                                          self.wake.min_gamma)
             n_shed += self._add(x, g, ln)
         n = lat.n_elem
         targets = np.concatenate([lat.cp, lat.bound_mid])
         u_vpm = self._field_velocity(targets)
         u_cp = self.u_inf + u_vpm[:n] + u_kin_cp
-        closing = not first or self.opt.shed_starting
+        closing = not first or self.wake.shed_starting
         lat_solve = lat
         if closing:
             c1, c2, c_owner = te_closure_segments(lat)
@@ -178,19 +173,19 @@ class SurfaceCoupling:
             u_old_bm = segments_velocity(lat.bound_mid, c1, c2, g_old, lat.eps)
         A = lat_solve.normalwash_matrix()
         gamma = np.linalg.solve(A, -np.sum(u_cp * lat.normal, axis=1))
-        if self.opt.relaxation < 1.0 and not first:
-            r = self.opt.relaxation
+        if self.lattice_settings.relaxation < 1.0 and not first:
+            r = self.lattice_settings.relaxation
             gamma = r * gamma + (1.0 - r) * g_prev
         if closing:
             # the unsteady particles start at the trailing edge; step 7 carries them off
-            x, g, ln = unsteady_particles(lat, gamma, g_prev, min_dgamma=self.opt.min_gamma)
+            x, g, ln = unsteady_particles(lat, gamma, g_prev, min_dgamma=self.wake.min_gamma)
             ln = np.full(x.shape[0], np.median(np.linalg.norm(gap[lat.te_shed], axis=1))
                          if lat.te_shed.any() else 0.0)
             n_shed += self._add(x, g, ln)
         v_loc = self.u_inf + u_vpm[n:] + u_kin_bm + lat_solve.velocity(lat.bound_mid, gamma)
         if closing:
             v_loc = v_loc + u_old_bm
-        loads = lattice_loads(lat, gamma, None if first else g_prev, dt, v_loc, self.opt.rho,
+        loads = lattice_loads(lat, gamma, None if first else g_prev, dt, v_loc, rho,
                               self._polars)
         self.last = SurfaceStep(lat, gamma, loads, n_shed)
         self._pending = (nodes, gamma)
@@ -217,10 +212,10 @@ class SurfaceCoupling:
                       static=True)
         self.solver.step(dt, t)
         field.clear_static()
-        if self.opt.max_length is not None and reference_N is not None \
+        if self.wake.max_length is not None and reference_N is not None \
                 and flight_dir_N is not None and field.n:
             behind = (np.asarray(reference_N) - field.x) @ np.asarray(flight_dir_N)
-            far = np.nonzero(behind > self.opt.max_length)[0]
+            far = np.nonzero(behind > self.wake.max_length)[0]
             if far.size:
                 field.remove(far)
         if self.last is not None:

@@ -25,6 +25,7 @@ import copy
 from collections.abc import Callable
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from vortexhub.core.config.vpm import VPMSettings
 from vortexhub.core.vpm import equations, viscous
@@ -51,12 +52,14 @@ class VPMSolver:
     settings : VPMSettings
     field : ParticleField, optional
         Particles to advance (a new empty field if None).
-    freestream : callable t [s] -> (3,) [m/s], optional
-        Time-dependent uniform freestream; overrides ``settings.freestream_N``.
+    freestream : (3,) array-like [m/s] or callable t [s] -> (3,) [m/s], optional
+        Uniform freestream U∞ added to the induced velocity of the particles: a constant (the
+        aero engine passes its ``engine.freestream_N``, the scenario's one freestream) or a
+        function of time. None or zero: still air.
     """
 
     def __init__(self, settings: VPMSettings | None = None, field: ParticleField | None = None,
-                 freestream: Callable[[float], np.ndarray] | None = None):
+                 freestream: Callable[[float], np.ndarray] | ArrayLike | None = None):
         self.settings = settings or VPMSettings()
         s = self.settings
         self.kernel_id = KERNEL_IDS[s.kernel]
@@ -64,13 +67,12 @@ class VPMSolver:
             max_particles=s.max_particles)
         if self.field.max_particles is None:
             self.field.max_particles = s.max_particles
-        if freestream is not None:
+        self._uinf: Callable[[float], np.ndarray] | None = None
+        if callable(freestream):
             self._uinf = freestream
-        elif s.freestream_N is not None:
-            u0 = np.asarray(s.freestream_N, dtype=np.float64)
+        elif freestream is not None and np.any(np.asarray(freestream, dtype=np.float64)):
+            u0 = np.asarray(freestream, dtype=np.float64).reshape(3)
             self._uinf = lambda t: u0
-        else:
-            self._uinf = None
         meta = self.field.meta
         meta.setdefault("step", 0.0)
         meta.setdefault("t_s", 0.0)
@@ -256,7 +258,6 @@ class VPMSolver:
         self.field.restore(state["field"])
         info = state["last_reset_info"]
         self.last_reset_info = None if info is None else copy.deepcopy(info)
-
 
 
 def field_diagnostics(field: ParticleField) -> dict:

@@ -13,9 +13,10 @@ would be unstable at this step (V dt = c/8).
 
 import numpy as np
 
+from vortexhub.core.config.engine import LatticeSettings, WakeSettings
 from vortexhub.core.config.vehicle import VehicleConfig, build_vehicle
 from vortexhub.core.config.vpm import VPMSettings
-from vortexhub.core.engine.surfaces import CouplingOptions, SurfaceCoupling
+from vortexhub.core.engine.surfaces import SurfaceCoupling
 from vortexhub.core.kinematics.frames import quat_from_euler
 from vortexhub.core.kinematics.vehicle import VehicleState
 from vortexhub.core.vpm.solver import VPMSolver
@@ -27,12 +28,12 @@ def test_impulsive_start_follows_wagner():
     veh = build_vehicle(VehicleConfig(surfaces={"wing": {"span": ar * c, "chord": c,
                                                          "n_span": 24, "spacing": "cosine"}}))
     solver = VPMSolver(VPMSettings(evaluator={"mode": "direct"}))
-    coupling = SurfaceCoupling(veh, CouplingOptions(rho=1.0), solver)
+    coupling = SurfaceCoupling(veh, WakeSettings(), LatticeSettings(), (0.0, 0.0, 0.0), solver)
     q = quat_from_euler([0.0, alpha, 0.0])
     s_all, phi = [], []
     for k in range(49):
         st = VehicleState([V * k * dt, 0.0, 0.0], q, [V, 0.0, 0.0], np.zeros(3))
-        res = coupling.solve(k * dt, dt, st)
+        res = coupling.solve(k * dt, dt, st, rho=1.0)
         cl = -res.loads.f_kj.sum(0)[2] / (0.5 * V * V * ar * c * c)
         s_all.append(2 * V * k * dt / c)
         phi.append(cl / (2 * np.pi * alpha))

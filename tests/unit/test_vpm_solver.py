@@ -66,7 +66,7 @@ def test_blow_up_names_step_and_particle():
 def test_static_particles_induce_but_stay():
     f = _ring_field()
     f.add([[0.0, 0.0, 0.0]], [[0.0, 0.0, 0.01]], 0.05, static=True)
-    s = VPMSolver(VPMSettings(freestream_N=(1.0, 0.0, 0.0)), f)
+    s = VPMSolver(VPMSettings(), f, freestream=(1.0, 0.0, 0.0))
     x0, g0 = f.x[-1].copy(), f.gamma[-1].copy()
     u_pts = s.induced_velocity(np.array([[0.0, 0.3, 0.0]]))
     s.step(0.01)

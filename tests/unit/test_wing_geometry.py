@@ -114,9 +114,9 @@ def test_engine_settings_freestream_given_once():
     from vortexhub.core.config.engine import EngineSettings
 
     e = EngineSettings(freestream_N=(5.0, 0.0, 0.0))
-    assert e.vpm.freestream_N == (5.0, 0.0, 0.0)  # the wake sees the same freestream
-    with pytest.raises(ValidationError, match="give the freestream once"):
-        EngineSettings(freestream_N=(5.0, 0.0, 0.0), vpm={"freestream_N": (4.0, 0.0, 0.0)})
+    assert e.freestream_N == (5.0, 0.0, 0.0)  # the one home; the engine passes it to the VPM
+    with pytest.raises(ValidationError, match="give the freestream once, as engine.freestream_N"):
+        EngineSettings(vpm={"freestream_N": (4.0, 0.0, 0.0)})
 
 
 def test_scenario_errors_name_the_key():
