@@ -1,15 +1,16 @@
 """What the config loader needs from plugin discovery: installed names, classes, roles.
 
 Classes are loaded through :func:`vortexhub.core.bus.registry.load_plugin_class` (entry points
-in the group ``vortexhub.plugins``, or ``module:Class``); any failure becomes one readable
-message instead of an exception, so that it can be reported with the other config problems.
+in the group ``vortexhub.plugins``, or ``module:Class``), which raises; here
+:func:`try_load_plugin_class` turns any failure into one readable message instead, so that it
+can be reported with the other config problems.
 """
 
 from __future__ import annotations
 
 from vortexhub.core.bus import Observer, registry
 
-__all__ = ["installed_plugins", "is_observer", "load_plugin_class"]
+__all__ = ["installed_plugins", "is_observer", "try_load_plugin_class"]
 
 
 def installed_plugins() -> dict[str, str]:
@@ -17,7 +18,7 @@ def installed_plugins() -> dict[str, str]:
     return {name: ep.value for name, ep in sorted(registry.available_plugins().items())}
 
 
-def load_plugin_class(use: str) -> tuple[type | None, str]:
+def try_load_plugin_class(use: str) -> tuple[type | None, str]:
     """Load the class named by ``use``; return ``(cls, "")`` or ``(None, why)``.
 
     Parameters
