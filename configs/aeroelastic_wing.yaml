@@ -26,6 +26,7 @@ engine:
     # moments about the elastic axis, 40 % chord behind the root LE (x forward): aero/moment_B[1] is the torsional load
     reference: {area: 0.5, chord: 0.25, span: 2.0, point_B: [-0.1, 0.0, 0.0]}
   wake: {p_per_step: 1, max_length: 3.0}
+  particles_every: 10           # [ticks] aero/particles: the MCAP logs each field
 plugins:
   struct:
     use: fmu

@@ -18,15 +18,16 @@ case: glider_freeflight
 description: glider released at trim into free flight (aero engine + JSBSim 6-DOF)
 run: {name: glider_freeflight, dt: 0.008, t_end: 3.0}
 engine:
-  rho: 1.1117                   # [kg/m^3] ISA at the release altitude (JSBSim's atmo/rho)
+  # no rho: the engine takes JSBSim's atmo/rho (ISA at the glider's altitude)
   vehicle: {include: vehicles/glider.yaml}
   wake: {p_per_step: 1, overlap: 2.0, max_length: 3.0}
+  particles_every: 10           # [ticks] aero/particles: the MCAP logs each field
 plugins:
   fdm:
     use: jsbsim
     config:
       earth: flat
-      vehicle: vehicles/glider.yaml          # its mass: block
+      # mass properties: the mass: block of the engine's vehicle (resource vehicle/mass)
       initial: {altitude: 1000.0, airspeed: 14.01, alpha: 1.875deg, gamma: -2.734deg}
       release_time: 0.6                      # [s]
       summary_window: 1.0                    # [s] glide figures averaged over the last second

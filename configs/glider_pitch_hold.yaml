@@ -14,19 +14,20 @@ case: glider_pitch_hold
 description: PID FMU holding the glider's pitch attitude through a set-point step (engine + JSBSim)
 run: {name: glider_pitch_hold, dt: 0.008, t_end: 5.0}
 engine:
-  rho: 1.1117                   # [kg/m^3] ISA at the release altitude (JSBSim's atmo/rho)
+  # no rho: the engine takes JSBSim's atmo/rho (ISA at the glider's altitude)
   vehicle:
     include: vehicles/glider.yaml
     tilting:
       # all-moving tail, hinged at its quarter chord (LE at x = -0.80 m, chord 0.12 m)
       elevator: {surfaces: [htail], hinge_point_B: [-0.83, 0.0, -0.05], hinge_axis_B: [0, 1, 0]}
   wake: {p_per_step: 1, overlap: 2.0, max_length: 3.0}
+  particles_every: 10           # [ticks] aero/particles: the MCAP logs each field
 plugins:
   fdm:
     use: jsbsim
     config:
       earth: flat
-      vehicle: vehicles/glider.yaml          # its mass: block
+      # mass properties: the mass: block of the engine's vehicle (resource vehicle/mass)
       initial: {altitude: 1000.0, airspeed: 14.01, alpha: 1.875deg, gamma: -2.734deg}
       release_time: 0.6                      # [s]
   ctrl:

@@ -16,6 +16,7 @@ engine:
     include: vehicles/weber_wing.yaml
     surfaces: {wing: {n_span: 40, position_B: [0.6223, 0.0, 0.0]}}
   wake: {p_per_step: 1, overlap: 2.0}
+  particles_every: 10           # [ticks] aero/particles: the MCAP logs each field
   vpm: {integrator: rk3, relaxation: pedrizzetti}
 plugins:
   kinematics:

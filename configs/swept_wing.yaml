@@ -16,6 +16,7 @@ engine:
   state: {v_N: [49.7, 0.0, 0.0], euler_deg: [0.0, 4.2, 0.0]}
   vehicle: {include: vehicles/weber_wing.yaml}
   wake: {p_per_step: 1, overlap: 2.0, shed_starting: false}
+  particles_every: 10           # [ticks] aero/particles: the MCAP logs each field
   vpm:
     integrator: rk3
     relaxation: pedrizzetti

@@ -10,6 +10,7 @@ engine:
   rho: 0.93
   vehicle: {include: vehicles/tandem_canard.yaml}
   wake: {p_per_step: 1, overlap: 2.0}
+  particles_every: 10           # [ticks] aero/particles: the MCAP logs each field
   vpm: {integrator: rk3, relaxation: pedrizzetti}
 plugins:
   kinematics:

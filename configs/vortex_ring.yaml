@@ -26,6 +26,8 @@ engine:
     - {type: ring, radius: 0.7906, core_radius: 0.07906, circulation: 1.0,
        center: [0.0, 0.0, 0.0], axis: [1.0, 0.0, 0.0], n_azimuth: 94, n_layers: 1}
 plugins:
+  # the ring monitor samples every field (engine.particles_every: 1); the log keeps every 10th
+  log: {config: {every: {aero/particles: 10}}}
   rings:
     use: vortex_rings
     config: {n_rings: 1, skip_fraction: 0.25}

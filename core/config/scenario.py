@@ -3,7 +3,7 @@
 ```yaml
 case: swept_wing                 # written to summary.json (default: the file name)
 description: Weber & Brebner 45 deg swept wing
-run: {name: swept_wing, dt: 0.002, steps: 200, output: {particles_every: 10, vtk_every: 10}}
+run: {name: swept_wing, dt: 0.002, steps: 200}
 engine: {...}                    # the aero engine's settings -> plugin "aero" (use: engine)
 plugins:
   fdm: {use: jsbsim, period: 1, on_error: abort, enabled: true, config: {...}}
@@ -12,9 +12,9 @@ connect:
   - {from: ctrl/elevator_cmd, to: vehicle/tilt/elevator, delay: 1, start: 0.0}
 ```
 
-Every model forbids unknown keys. The plugin ``config:`` blocks and the ``engine:`` block are
-validated by the models their owners declare (``Plugin.Config``, ``EngineSettings``) in
-:mod:`vortexhub.core.config.loader`, not here.
+Every model forbids unknown keys (:class:`vortexhub.core.config.base.StrictModel`). The plugin
+``config:`` blocks and the ``engine:`` block are validated by the models their owners declare
+(``Plugin.Config``, ``EngineSettings``) in :mod:`vortexhub.core.config.loader`, not here.
 """
 
 from __future__ import annotations
@@ -23,11 +23,12 @@ import math
 import re
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import Field, field_validator, model_validator
+
+from vortexhub.core.config.base import StrictModel
 
 __all__ = [
     "ConnectionSettings",
-    "OutputSettings",
     "PluginSettings",
     "RunSettings",
     "ScenarioSettings",
@@ -39,26 +40,10 @@ OnError = Literal["abort", "disable", "ignore"]
 _PLUGIN_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_\-]*$")
 
 
-class StrictModel(BaseModel):
-    """Base of every config model: unknown keys are errors, values are re-checked on change."""
-
-    model_config = ConfigDict(extra="forbid", validate_assignment=True, populate_by_name=True)
-
-
-class OutputSettings(StrictModel):
-    """How often the heavy outputs are written, in base ticks.
-
-    Parameters
-    ----------
-    particles_every : int
-        Ticks between two publications of the particle field (``aero/particles``) and hence
-        between two point clouds in the log [ticks], >= 1.
-    vtk_every : int
-        Ticks between two VTK files of particles and surfaces [ticks]; 0 writes none.
-    """
-
-    particles_every: int = Field(10, ge=1)
-    vtk_every: int = Field(0, ge=0)
+#: Where the output rates that ``run.output`` used to hold live now.
+OUTPUT_MOVED = ("run.output was removed: the particle field's rate is engine.particles_every "
+                "(the logger records every field the engine publishes), the VTK rate is the "
+                "vtk plugin's config.every (plugins.<name>: {use: vtk, config: {every: N}})")
 
 
 class RunSettings(StrictModel):
@@ -74,15 +59,23 @@ class RunSettings(StrictModel):
         Simulated duration [s], > 0; give exactly one of ``t_end`` and ``steps``.
     steps : int, optional
         Number of base ticks, >= 1.
-    output : OutputSettings
-        Output rates.
+
+    Output rates are not run settings: the particle field's is ``engine.particles_every``, the
+    VTK files' the ``vtk`` plugin's ``config.every`` (a leftover ``output:`` key is refused
+    with that message).
     """
 
     name: str | None = None
     dt: float = Field(gt=0)
     t_end: float | None = Field(None, gt=0)
     steps: int | None = Field(None, ge=1)
-    output: OutputSettings = Field(default_factory=OutputSettings)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _no_output(cls, data: Any) -> Any:
+        if isinstance(data, dict) and "output" in data:
+            raise ValueError(OUTPUT_MOVED)
+        return data
 
     @field_validator("dt", "t_end")
     @classmethod

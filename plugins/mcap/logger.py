@@ -1,18 +1,21 @@
 """The ``mcap`` observer: every bus signal, the particle field and the vehicle in one MCAP file.
 
-What is written (layouts and the viewer frame: ``vortexhub.plugins.mcap.codec``; channels and
+What is written (layouts and the viewer frame: ``vortexhub.adapters.mcap_codec``; channels and
 metadata: ``docs/mcap.md``):
 
 - one JSON channel per signal (topic ``/<signal>``; unit, frame, shape, dtype, layout in the
   channel metadata), log and publish times = simulation time [ns];
 - ``/bus/health/<plugin>`` every tick, and again at the failing tick if a plugin fails;
-- ``/aero/particles`` as ``foxglove.PointCloud`` every ``particles_every`` ticks;
+- ``/aero/particles`` as ``foxglove.PointCloud`` each time its producer publishes a new field
+  (the engine does every ``engine.particles_every`` ticks; a tick whose cloud equals the last
+  one logged writes nothing), optionally thinned by an ``every`` glob;
 - ``/aero/lifting_lines_N`` as ``foxglove.SceneUpdate`` and ``/tf`` (world -> vehicle) as
   ``foxglove.FrameTransform`` every ``geometry_every`` ticks, in the z-up viewer frame;
-- metadata ``vortexhub.run`` (clock, case), ``vortexhub.scenario`` (resolved config, also the
-  attachment ``scenario.json``); at finalize ``vortexhub.summary`` (+ ``summary.json``, given
-  by the runner through :meth:`McapLogger.attach_summary`) and ``vortexhub.status`` (final
-  statuses, reason, health transitions with their ticks).
+- metadata ``vortexhub.run`` (clock, case) at setup; at finalize, from the summary the runner
+  hands over through :meth:`McapLogger.on_summary`, ``vortexhub.scenario`` (the resolved config,
+  its ``config``, also the attachment ``scenario.json``) and ``vortexhub.summary`` (+
+  ``summary.json``); and ``vortexhub.status`` (final statuses, reason, health transitions with
+  their ticks).
 
 Failure policy: ``finalize`` always closes the file with its summary section, whatever the
 run's outcome; chunks of ``chunk_size`` bytes (and every ``flush_every`` ticks, if set) go to the
@@ -23,31 +26,35 @@ from __future__ import annotations
 
 import fnmatch
 import json
+from collections.abc import Mapping
 from dataclasses import dataclass
 from datetime import UTC, datetime
+from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field, model_validator
 
 from vortexhub.adapters import mcap_codec as codec
 from vortexhub.core.bus.plugin import Observer, PluginSpec, Role, SetupContext, Snapshot
 from vortexhub.core.bus.signal import Signal
 from vortexhub.core.bus.status import Status
+from vortexhub.core.config.base import StrictModel
 from vortexhub.plugins.mcap.foxglove import SCHEMAS
 
 TF_TOPIC = "/tf"
 POSITION, ATTITUDE = "vehicle/position_N", "vehicle/q_NB"
 
 
-class McapLogConfig(BaseModel):
+class McapLogConfig(StrictModel):
     """``plugins.log.config``: what the logger writes and how often.
 
     Patterns are shell globs on signal names (``aero/*``, ``*/cl_span``); ``*`` spans slashes.
+    The particle field is logged whenever its producer publishes a new one (its rate is the
+    engine's ``engine.particles_every``); an ``every`` glob that matches ``aero/particles``
+    thins that further (a cloud only at ticks that are multiples of it).
     """
-
-    model_config = ConfigDict(extra="forbid")
 
     file: str = Field("run.mcap", description="file name, relative to the run folder")
     include: list[str] = Field(default_factory=lambda: ["*"],
@@ -56,14 +63,20 @@ class McapLogConfig(BaseModel):
                                description="signals not to log (globs, applied after include)")
     every: dict[str, Annotated[int, Field(ge=1)]] = Field(default_factory=dict,
                                   description="glob -> log every N ticks (first match wins)")
-    particles_every: int | None = Field(
-        None, ge=1, description="ticks between particle clouds (default: the scenario's "
-        "run.output.particles_every, the rate the engine publishes them, else 10)")
     geometry_every: int = Field(1, ge=1, description="ticks between /tf and lifting lines")
     transforms: bool = Field(True, description="write /tf from vehicle/position_N, q_NB")
     compression: Literal["zstd", "lz4", "none"] = "zstd"
     chunk_size: int = Field(64 * 1024, ge=1024, description="uncompressed chunk size [bytes]")
     flush_every: int = Field(0, ge=0, description="also close a chunk every N ticks (0: off)")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _no_particles_every(cls, data: Any) -> Any:
+        if isinstance(data, dict) and "particles_every" in data:
+            raise ValueError("particles_every is not a logger setting: the logger records each "
+                             "particle field the engine publishes, at engine.particles_every; "
+                             "to thin the log only, give every: {aero/particles: N}")
+        return data
 
 
 @dataclass
@@ -92,7 +105,7 @@ class McapLogger(Observer):
         self._health: dict[str, int] = {}
         self._events: list[dict] = []
         self._ticks_seen = 0
-        self._particles_every = 10
+        self._last_cloud: np.ndarray | None = None
 
     def spec(self) -> PluginSpec:
         return PluginSpec(role=Role.OBSERVER, observe_all=True,
@@ -111,8 +124,6 @@ class McapLogger(Observer):
             path = Path(ctx.run_dir) / path
         path.parent.mkdir(parents=True, exist_ok=True)
         self.path = path
-        output = (ctx.scenario.get("run") or {}).get("output") or {}
-        self._particles_every = int(cfg.particles_every or output.get("particles_every") or 10)
         self._w = McapWriter(path, chunk_size=cfg.chunk_size, compression=cfg.compression)
         self._write_run_metadata(ctx)
         used: set[str] = set()
@@ -146,7 +157,7 @@ class McapLogger(Observer):
             if fnmatch.fnmatchcase(name, pattern):
                 return int(n)
         if name == codec.PARTICLES:
-            return self._particles_every
+            return 1  # each new field (see observe)
         if name == codec.LIFTING_LINES:
             return self.config.geometry_every
         return 1
@@ -180,21 +191,17 @@ class McapLogger(Observer):
                 meta["fields"] = ",".join(codec.field_names(sig.name, sig.shape, sig.frame))
             kind = "health" if layout == "health" else "json"
         cid = self._w.add_channel(topic, sid, meta)
+        status_names = {int(s): s.name for s in Status}
         self._channels.append(_Channel(sig.name, cid, self._every(sig.name), kind,
                                        codec.make_serializer(sig.name, sig.shape, sig.dtype,
-                                                             sig.frame)))
+                                                             sig.frame, status_names)))
 
     def _write_run_metadata(self, ctx: SetupContext) -> None:
-        from vortexhub import __version__
-
         self._w.add_metadata("vortexhub.run", {
             "case": ctx.case, "dt_ns": str(ctx.dt_ns), "steps": str(ctx.steps),
-            "vortexhub_version": __version__, "time": "simulation clock [ns] from t = 0",
+            "vortexhub_version": _version(), "time": "simulation clock [ns] from t = 0",
             "started_utc": datetime.now(UTC).isoformat(timespec="seconds"),
             "view_frame": codec.VIEW_FRAME_DOC})
-        scenario = json.dumps(ctx.scenario, default=str, indent=1)
-        self._w.add_metadata("vortexhub.scenario", {"json": scenario})
-        self._w.add_attachment("scenario.json", scenario.encode())
 
     # ------------------------------------------------------------------ per tick
     def observe(self, snap: Snapshot) -> None:
@@ -208,6 +215,9 @@ class McapLogger(Observer):
             if v is None:
                 continue
             if ch.kind == "particles":
+                if self._same_cloud(v):
+                    continue
+                self._last_cloud = v
                 w.write_json(ch.cid, t, codec.point_cloud(t, v))
             elif ch.kind == "lines":
                 w.write_json(ch.cid, t, codec.scene_lines(t, v))
@@ -229,9 +239,25 @@ class McapLogger(Observer):
             if self.config.flush_every and self._ticks_seen % self.config.flush_every == 0:
                 w.flush()
 
+    def _same_cloud(self, v: np.ndarray) -> bool:
+        """True if ``v`` is the particle field logged last (not a new publication).
+
+        The engine holds its last field between publications; the bus hands the values on
+        as read-only arrays, so the same object, or an equal array of the same shape, is that
+        field again. The comparison stops at the first differing value (O(N) at worst, far
+        below the cost of the step that made the field).
+        """
+        last = self._last_cloud
+        return last is not None and (v is last or (v.shape == last.shape
+                                                   and np.array_equal(v, last)))
+
     # ------------------------------------------------------------------ end of run
-    def attach_summary(self, summary: dict) -> None:
-        """Store the run's summary (``summary.json``) to be written at finalize (runner hook)."""
+    def on_summary(self, summary: Mapping[str, Any]) -> None:
+        """Store the run's summary (``summary.json``) to be written at finalize.
+
+        Its ``config`` (the resolved scenario) becomes ``vortexhub.scenario`` and
+        ``scenario.json``; the whole summary ``vortexhub.summary`` and ``summary.json``.
+        """
         self._summary = dict(summary)
 
     def finalize(self, reason: str) -> None:
@@ -252,6 +278,10 @@ class McapLogger(Observer):
                 "health": json.dumps({p: Status(s).name for p, s in self._health.items()}),
                 "events": json.dumps(self._events),
                 "finalized_utc": datetime.now(UTC).isoformat(timespec="seconds")})
+            if self._summary is not None and self._summary.get("config") is not None:
+                scenario = json.dumps(self._summary["config"], default=str, indent=1)
+                self._w.add_metadata("vortexhub.scenario", {"json": scenario})
+                self._w.add_attachment("scenario.json", scenario.encode())
             if self._summary is not None:
                 text = json.dumps(self._summary, default=str, indent=1)
                 self._w.add_metadata("vortexhub.summary", {
@@ -260,3 +290,11 @@ class McapLogger(Observer):
                                        log_time_ns=self._last_t_ns)
         finally:
             self._w.close()
+
+
+def _version() -> str:
+    """The installed vortexhub's version (plugins do not import the top-level package)."""
+    try:
+        return version("vortexhub")
+    except PackageNotFoundError:  # pragma: no cover - running from a bare checkout
+        return "0.0.0"

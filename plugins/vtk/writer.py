@@ -1,6 +1,8 @@
 """The ``vtk`` observer: particle field and lifting surfaces as ParaView files.
 
-Every ``every`` base ticks (and at the last tick) it writes, into ``<run>/vtk/``:
+At tick 0, every ``every`` base ticks and at the last tick it writes, into ``<run>/vtk/``
+(``config.every`` is the one VTK rate; the particle file holds the field the engine last
+published, which it does every ``engine.particles_every`` ticks):
 
 - ``particles_<tick>.vtu`` from ``aero/particles`` (rows x, y, z [m], Γx, Γy, Γz [m^3/s],
   σ [m]): one vertex per particle with point data ``gamma`` (vector) [m^3/s],
@@ -30,23 +32,25 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 
-from vortexhub.core.bus import Observer, PluginSpec, Role, SetupContext, Signal, Snapshot
+from vortexhub.core.bus import Observer, PluginSpec, Role, SetupContext, Snapshot
 from vortexhub.core.bus.time import to_s
+from vortexhub.core.config.base import StrictModel
+from vortexhub.core.signals import shared
 
 PARTICLES = "aero/particles"
 LIFTING_LINES = "aero/lifting_lines_N"
 
 
-class VtkConfig(BaseModel):
+class VtkConfig(StrictModel):
     """``config:`` block of the ``vtk`` observer.
 
     Parameters
     ----------
-    every : int or None
-        Ticks between two files [ticks], >= 1; None takes the scenario's
-        ``run.output.vtk_every`` when it is > 0, else 10.
+    every : int
+        Ticks between two sets of files [ticks], >= 1 (0 is refused: leave the plugin out,
+        or ``enabled: false``, to write none); the last tick is always written.
     particles, surfaces : bool
         Write the particle field / the lifting lines.
     folder : str
@@ -56,8 +60,7 @@ class VtkConfig(BaseModel):
         whose length equals the number of segments.
     """
 
-    model_config = ConfigDict(extra="forbid")
-    every: int | None = Field(None, ge=1)
+    every: int = Field(10, ge=1)
     particles: bool = True
     surfaces: bool = True
     folder: str = "vtk"
@@ -70,8 +73,7 @@ class VtkWriter(Observer):
     Config = VtkConfig
 
     def spec(self) -> PluginSpec:
-        inputs = [Signal(PARTICLES, "1", (-1, 7), frame="N", start=None, optional=True),
-                  Signal(LIFTING_LINES, "m", (-1, 2, 3), frame="N", start=None, optional=True)]
+        inputs = [shared(PARTICLES, optional=True), shared(LIFTING_LINES, optional=True)]
         return PluginSpec(inputs=inputs, role=Role.OBSERVER, observe_all=True,
                           doc=self.doc_line())
 
@@ -79,11 +81,7 @@ class VtkWriter(Observer):
         from vortexhub.adapters.vtk import PvdCollection
 
         self.ctx = ctx
-        every = self.config.every
-        if every is None:
-            scen_every = (ctx.scenario.get("run", {}) or {}).get("output", {}) or {}
-            every = int(scen_every.get("vtk_every", 0) or 0) or 10
-        self.every = every
+        self.every = self.config.every
         self.folder = None if ctx.run_dir is None else Path(ctx.run_dir) / self.config.folder
         cat = ctx.signals
         if self.config.cell_data is not None:

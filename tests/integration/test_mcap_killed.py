@@ -43,8 +43,7 @@ CHILD = textwrap.dedent("""
             self.k += 1
 
     log = McapLogger("log", CONFIG)
-    Bus([Src("src"), log], 1_000_000, 1000, run_dir=Path(sys.argv[1]),
-        scenario={"case": "killed"}).run()
+    Bus([Src("src"), log], 1_000_000, 1000, run_dir=Path(sys.argv[1]), case="killed").run()
 """)
 
 
@@ -78,8 +77,8 @@ def test_killed_writer_keeps_every_flushed_chunk(tmp_path):
         assert np.array_equal(rec[name].t_ns, np.arange(n_kept) * 1_000_000), name
     assert np.array_equal(rec["src/s"].values, np.arange(n_kept) * 0.5)
     assert rec["src/v_N"].frame == "N" and rec["src/v_N"].unit == "m/s"
-    assert rec.scenario == {"case": "killed"}  # metadata written at setup survives too
-    assert "vortexhub.run" in rec.metadata
+    assert rec.run["case"] == "killed"  # metadata written at setup survives too
+    assert rec.scenario == {}  # the resolved config comes with the summary, at finalize
 
 
 @pytest.mark.parametrize("chunk_size", [1024, 4096])

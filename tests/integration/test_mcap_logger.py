@@ -65,6 +65,26 @@ class Source(Plugin):
         self.k += 1
 
 
+class EveryThird(Plugin):
+    """Publishes a new particle field every third tick and holds it in between (the engine's
+    ``particles_every``)."""
+
+    def spec(self):
+        return PluginSpec(outputs=[SIGNALS[-2]], feedthrough=False)
+
+    def initialize(self, t_ns):
+        self.k, self.field, self.published = 0, None, {}
+
+    def get_outputs(self):
+        if self.k % 3 == 0:
+            self.field = np.random.default_rng(self.k).normal(size=(4 + self.k, 7))
+            self.published[self.k] = self.field
+        return {"aero/particles": self.field}
+
+    def do_step(self, t_ns, dt_ns):
+        self.k += 1
+
+
 class Faulty(Plugin):
     """Raises in ``method`` at tick ``at``."""
 
@@ -88,15 +108,15 @@ class Faulty(Plugin):
 
 def _run(tmp_path, plugins, steps=30, **log_cfg):
     log = McapLogger("log", log_cfg)
-    bus = Bus([*plugins, log], DT_NS, steps, run_dir=tmp_path, scenario={"case": "t", "x": 1})
-    report = bus.run(before_finalize=lambda r: log.attach_summary(
-        {"CL": 0.25, "status": r.status.name}))
+    bus = Bus([*plugins, log], DT_NS, steps, run_dir=tmp_path)
+    report = bus.run(before_finalize=lambda r: log.on_summary(
+        {"CL": 0.25, "status": r.status.name, "config": {"case": "t", "x": 1}}))
     return report, tmp_path / "run.mcap"
 
 
 def test_every_signal_round_trips_with_values_times_units_and_frames(tmp_path):
     src = Source("src")
-    report, path = _run(tmp_path, [src], steps=30, particles_every=4)
+    report, path = _run(tmp_path, [src], steps=30, every={"aero/particles": 4})
     assert report.status == Status.OK
     rec = replay.open(path)
     assert rec.complete
@@ -118,8 +138,8 @@ def test_every_signal_round_trips_with_values_times_units_and_frames(tmp_path):
     assert len(tf) == 31
     assert tf[5][1] == codec.frame_transform(5 * DT_NS, src.emitted[5]["vehicle/position_N"],
                                              src.emitted[5]["vehicle/q_NB"])
-    assert rec.summary == {"CL": 0.25, "status": "OK"}
-    assert rec.scenario == {"case": "t", "x": 1}
+    assert rec.summary == {"CL": 0.25, "status": "OK", "config": {"case": "t", "x": 1}}
+    assert rec.scenario == {"case": "t", "x": 1}  # the summary's resolved config
     assert rec.status["status"] == "OK" and rec.status["last_tick"] == 30
     assert rec.run["dt_ns"] == str(DT_NS)
 
@@ -153,17 +173,18 @@ def test_config_switches_channels_off_and_sets_rates(tmp_path, caplog):
     assert len(rec["src/f_B"]) == 21
     assert "pattern 'nothing/*' matches no signal" in caplog.text
     (tmp_path / "b").mkdir()
-    log = McapLogger("log")
-    Bus([Source("src"), log], DT_NS, 12, run_dir=tmp_path / "b",
-        scenario={"run": {"output": {"particles_every": 3}}}).run()
-    rec = replay.open(tmp_path / "b" / "run.mcap")  # the engine's publication rate
+    src = EveryThird("src")
+    Bus([src, McapLogger("log")], DT_NS, 12, run_dir=tmp_path / "b").run()
+    rec = replay.open(tmp_path / "b" / "run.mcap")  # each field the producer published
     assert np.array_equal(rec["aero/particles"].t_ns, np.arange(0, 13, 3) * DT_NS)
+    assert all(np.array_equal(v, src.published[k]) for v, k in
+               zip(rec["aero/particles"].values, range(0, 13, 3), strict=True))
     with pytest.raises(ValidationError, match="exclud"):
         McapLogger("log", {"exclud": ["x"]})
     with pytest.raises(ValidationError, match="every.aero/CL"):
         McapLogger("log", {"every": {"aero/CL": 0}})
-    with pytest.raises(ValidationError, match="particles_every"):
-        McapLogger("log", {"particles_every": 0})
+    with pytest.raises(ValidationError, match="engine.particles_every"):
+        McapLogger("log", {"particles_every": 3})
 
 
 def test_without_a_run_folder_setup_says_what_to_do():
@@ -175,7 +196,7 @@ def test_without_a_run_folder_setup_says_what_to_do():
 @pytest.mark.parametrize("compression", ["zstd", "lz4"])
 def test_the_file_passes_the_mcap_packages_reader_with_crcs(tmp_path, compression):
     _, path = _run(tmp_path, [Source("src")], steps=40, compression=compression,
-                   chunk_size=4096, particles_every=1)
+                   chunk_size=4096)
     with open(path, "rb") as fh:
         reader = make_reader(fh, validate_crcs=True)
         summary = reader.get_summary()

@@ -43,9 +43,9 @@ class Wing(Plugin):
 
 @pytest.fixture
 def log(tmp_path):
-    log = McapLogger("log", {"particles_every": 2})
+    log = McapLogger("log", {"every": {"aero/particles": 2}})
     Bus([Wing("aero"), log], DT_NS, 20, run_dir=tmp_path).run(
-        before_finalize=lambda r: log.attach_summary({"figures": {"CL": 2.05}, "status": "OK"}))
+        before_finalize=lambda r: log.on_summary({"figures": {"CL": 2.05}, "status": "OK"}))
     return tmp_path / "run.mcap"
 
 

@@ -9,6 +9,7 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
+from pydantic import ValidationError
 
 from vortexhub.adapters.vtk import (
     PvdCollection,
@@ -190,10 +191,12 @@ def test_vtk_observer_writes_series(tmp_path):
     assert re.fullmatch(r"particles_\d{6}\.vtu", sets[-1].get("file"))
 
 
-def test_vtk_every_from_scenario_and_explicit_cell_data(tmp_path):
-    vtk = VtkWriter("vtk", {"cell_data": ["aero/gamma_bound"], "particles": False})
-    bus = Bus([FakeEngine("aero"), vtk], to_ns(0.01), 6, run_dir=tmp_path,
-              scenario={"run": {"output": {"vtk_every": 3}}})
+def test_vtk_every_and_explicit_cell_data(tmp_path):
+    assert VtkWriter("vtk").config.every == 10  # the default rate
+    with pytest.raises(ValidationError, match="greater than or equal to 1"):
+        VtkWriter("vtk", {"every": 0})  # 0 is refused: leave the plugin out to write none
+    vtk = VtkWriter("vtk", {"every": 3, "cell_data": ["aero/gamma_bound"], "particles": False})
+    bus = Bus([FakeEngine("aero"), vtk], to_ns(0.01), 6, run_dir=tmp_path)
     assert bus.run().status == Status.OK
     assert vtk.every == 3
     names = sorted(p.name for p in (tmp_path / "vtk").glob("*.vtu"))
