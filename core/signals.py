@@ -20,7 +20,8 @@ from vortexhub.core.bus.resource import Resource
 from vortexhub.core.bus.signal import Signal
 from vortexhub.core.config.mass import MassProperties
 
-__all__ = ["CATALOGUE", "MASS", "RESOURCES", "shared", "surface_signal", "tilt_signal"]
+__all__ = ["CATALOGUE", "MASS", "PATTERNS", "RESOURCES", "catalogue_table", "frame_of", "shared",
+           "surface_signal", "tilt_signal"]
 
 #: Shared fixed-name signals, by name.
 CATALOGUE: dict[str, Signal] = {s.name: s for s in (
@@ -101,6 +102,16 @@ def shared(name: str, **own: Any) -> Signal:
     return dataclasses.replace(CATALOGUE[name], **own)
 
 
+def frame_of(name: str) -> str | None:
+    """The frame the catalogue gives a signal name (None for unshared or frameless ones).
+
+    For plugins whose signal names come from their config (FMU variable maps): a vector they
+    map onto a shared signal carries the shared signal's frame.
+    """
+    found = CATALOGUE.get(name)
+    return found.frame if found is not None else None
+
+
 def tilt_signal(system: str, **own: Any) -> Signal:
     """``vehicle/tilt/<system>`` [rad]: the tilt angle of one tilting system."""
     unit, shape, frame, doc = PATTERNS["vehicle/tilt/<system>"]
@@ -114,3 +125,20 @@ def surface_signal(surface: str, quantity: str, n_strips: int = 0, **own: Any) -
     shape = tuple(n_strips if d == "n" else d for d in shape)
     return Signal(f"aero/{surface}/{quantity}", unit, shape, frame=frame,
                   **{"doc": f"{doc} ({surface})", **own})
+
+
+def _shape_text(shape: tuple) -> str:
+    return "()" if not shape else "(" + ", ".join(str(d) for d in shape) + ("," if len(shape) == 1
+                                                                          else "") + ")"
+
+
+def catalogue_table() -> str:
+    """The catalogue as the Markdown tables of ``docs/design.md`` §3 (signals, resources)."""
+    rows = ["| signal | unit | shape | frame | what |", "|---|---|---|---|---|"]
+    entries = [(s.name, s.unit, s.shape, s.frame, s.doc) for s in CATALOGUE.values()]
+    entries += [(name, *spec) for name, spec in PATTERNS.items()]
+    for name, unit, shape, frame, doc in entries:
+        rows.append(f"| `{name}` | {unit} | {_shape_text(shape)} | {frame or '–'} | {doc} |")
+    rows += ["", "| resource | type | what |", "|---|---|---|"]
+    rows += [f"| `{r.name}` | `{r.type.__name__}` | {r.doc} |" for r in RESOURCES.values()]
+    return "\n".join(rows)

@@ -300,11 +300,8 @@ def replay(
         typer.echo(f"--vtk: expected times in seconds separated by commas (got {vtk!r})",
                    err=True)
         raise typer.Exit(EXIT_CONFIG) from None
-    try:
-        from vortexhub.replay import replay_command
-    except ImportError as exc:
-        typer.echo(f"replay is not available: {exc}", err=True)
-        raise typer.Exit(EXIT_FAILED) from None
+    from vortexhub.replay import replay_command
+
     code = replay_command(file, csv=_split(csv), plot=_split(plot), vtk=times, start=start,
                           end=end, out=out)
     raise typer.Exit(int(code or 0))

@@ -82,8 +82,17 @@ def build_bus(scenario: Scenario, run_dir: Path | None = None) -> Bus:
     try:
         bus.build()
     except BusBuildError as exc:
-        raise ConfigError([ConfigProblem(scenario.file, "", p) for p in exc.problems]) from exc
+        raise ConfigError([ConfigProblem(scenario.file, _key_of(scenario, p), p)
+                           for p in exc.problems]) from exc
     return bus
+
+
+def _key_of(scenario: Scenario, problem: str) -> str:
+    """The scenario key of the plugin a wiring problem starts with (``plugin 'fdm' ...``)."""
+    for name, entry in scenario.plugins.items():
+        if problem.startswith(f"plugin '{name}'"):
+            return entry.key_path
+    return ""
 
 
 class Simulation:

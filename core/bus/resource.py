@@ -23,7 +23,7 @@ from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["DeclaredView", "Resource"]
+__all__ = ["DeclaredView", "Resource", "resolve_resources"]
 
 
 @dataclass(frozen=True)
@@ -105,3 +105,57 @@ class DeclaredView(Mapping[str, Any]):
 
     def __repr__(self) -> str:
         return f"DeclaredView({self._plugin!r}, {self._kind}s={sorted(self._values)})"
+
+
+def resolve_resources(plugins: Mapping[str, Any],
+                      specs: Mapping[str, Any]) -> tuple[dict[str, Any], list[str]]:
+    """Collect the provided resources, check their types, match every requirement.
+
+    Parameters
+    ----------
+    plugins : Mapping[str, Plugin]
+        Plugins by name (``resources()`` is called on those whose spec provides something).
+    specs : Mapping[str, PluginSpec]
+        Their specs.
+
+    Returns
+    -------
+    values : dict
+        Resource values by name.
+    problems : list of str
+        One line per problem: two providers, a value of the wrong type, a required resource
+        without a provider, a ``resources()`` that raised.
+    """
+    problems: list[str] = []
+    values: dict[str, Any] = {}
+    providers: dict[str, str] = {}
+    for name, spec in specs.items():
+        if not spec.provides:
+            continue
+        try:
+            given = dict(plugins[name].resources())
+        except Exception as exc:  # noqa: BLE001 - like spec(): pure, reported as a problem
+            problems.append(f"plugin '{name}': resources() raised {type(exc).__name__}: {exc}")
+            continue
+        for res in spec.provides:
+            if res.name in providers:
+                problems.append(f"resource '{res.name}' is provided by both plugin "
+                                f"'{providers[res.name]}' and plugin '{name}'")
+            elif res.name in given:  # a declared resource may be absent in a configuration
+                if isinstance(given[res.name], res.type):
+                    providers[res.name] = name
+                    values[res.name] = given[res.name]
+                else:
+                    problems.append(f"plugin '{name}': resource '{res.name}' must be a "
+                                    f"{res.type.__name__} (got {type(given[res.name]).__name__})")
+    for name, spec in specs.items():
+        for res in spec.requires:
+            if res.name in values and not isinstance(values[res.name], res.type):
+                problems.append(f"plugin '{name}' requires resource '{res.name}' as a "
+                                f"{res.type.__name__}; plugin '{providers[res.name]}' provides "
+                                f"a {type(values[res.name]).__name__}")
+            elif res.name not in values and not res.optional:
+                problems.append(f"plugin '{name}' requires resource '{res.name}' "
+                                f"({res.doc or res.type.__name__}), and no plugin of the "
+                                "scenario provides it")
+    return values, problems

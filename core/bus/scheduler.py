@@ -65,7 +65,7 @@ from vortexhub.core.bus.checkpoint import (
 )
 from vortexhub.core.bus.graph import Connection, Wiring, resolve
 from vortexhub.core.bus.plugin import Observer, Plugin, PluginSpec, Role, SetupContext, Snapshot
-from vortexhub.core.bus.resource import DeclaredView
+from vortexhub.core.bus.resource import DeclaredView, resolve_resources
 from vortexhub.core.bus.signal import Signal
 from vortexhub.core.bus.status import BusBuildError, PluginError, Status, Terminate
 
@@ -194,7 +194,8 @@ class Bus:
             if spec.role == Role.OBSERVER and not isinstance(p, Observer):
                 problems.append(f"plugin '{name}': role observer needs an Observer subclass")
             self.specs[name] = spec
-        problems += self._resolve_resources()
+        self.resources, found = resolve_resources(self.plugins, self.specs)
+        problems += found
         if problems:
             raise BusBuildError(problems)
         self.wiring = resolve(self.specs, self.connections)
@@ -210,47 +211,6 @@ class Bus:
                 elif name in pos and e.producer in pos and pos[e.producer] >= pos[name]:
                     self._late_inputs.add(name)
         return self.wiring
-
-    def _resolve_resources(self) -> list[str]:
-        """Collect provided resources, check their types, match every requirement."""
-        problems: list[str] = []
-        providers: dict[str, str] = {}
-        for name, spec in self.specs.items():
-            if not spec.provides:
-                continue
-            try:
-                values = dict(self.plugins[name].resources())
-            except Exception as exc:  # like spec(): pure, reported as a build problem
-                problems.append(f"plugin '{name}': resources() raised "
-                                f"{type(exc).__name__}: {exc}")
-                continue
-            for res in spec.provides:
-                if res.name in providers:
-                    problems.append(f"resource '{res.name}' is provided by both plugin "
-                                    f"'{providers[res.name]}' and plugin '{name}'")
-                    continue
-                if res.name not in values:
-                    continue  # declared but not available in this configuration
-                value = values[res.name]
-                if not isinstance(value, res.type):
-                    problems.append(f"plugin '{name}': resource '{res.name}' must be a "
-                                    f"{res.type.__name__} (got {type(value).__name__})")
-                    continue
-                providers[res.name] = name
-                self.resources[res.name] = value
-        for name, spec in self.specs.items():
-            for res in spec.requires:
-                if res.name in self.resources:
-                    if not isinstance(self.resources[res.name], res.type):
-                        problems.append(f"plugin '{name}' requires resource '{res.name}' as a "
-                                        f"{res.type.__name__}; plugin '{providers[res.name]}' "
-                                        f"provides a "
-                                        f"{type(self.resources[res.name]).__name__}")
-                elif not res.optional:
-                    problems.append(f"plugin '{name}' requires resource '{res.name}' "
-                                    f"({res.doc or res.type.__name__}), and no plugin of the "
-                                    "scenario provides it")
-        return problems
 
     @property
     def signals(self) -> dict[str, Signal]:

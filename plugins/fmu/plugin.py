@@ -29,6 +29,7 @@ import numpy as np
 
 from vortexhub.adapters.fmi import FMU, INTEGER_TYPES, REAL_TYPES, FMIError
 from vortexhub.core.bus import Plugin, PluginSpec, SetupContext, Signal, Status
+from vortexhub.core.signals import frame_of
 from vortexhub.plugins.fmu import units
 from vortexhub.plugins.fmu.build import resolve_fmu
 from vortexhub.plugins.fmu.config import FMUConfig, SignalMap, check_config
@@ -102,6 +103,7 @@ class FMUPlugin(Plugin):
             kinds = {_kind(info.variables[lk.var].type) for lk in links}
             inputs.append(Signal(signal, self._bus_unit(links), links[0].entry.bus_shape(),
                                  _DTYPES[kinds.pop()] if len(kinds) == 1 else "float64",
+                                 frame=frame_of(signal),
                                  optional=all(lk.entry.optional for lk in links),
                                  doc=f"FMU input {', '.join(lk.var for lk in links)}"))
         outputs, feedthrough = [], {}
@@ -116,7 +118,7 @@ class FMUPlugin(Plugin):
                 else:
                     start[lk.entry.index] = value
             outputs.append(Signal(signal, self._bus_unit(links), shape, _DTYPES[kind],
-                                  start=start, doc=f"FMU output "
+                                  frame=frame_of(signal), start=start, doc=f"FMU output "
                                   f"{', '.join(lk.var for lk in links)}"))
             feedthrough[signal] = any(info.depends_on_inputs(lk.var, mapped_inputs)
                                       for lk in links)

@@ -29,6 +29,7 @@ from vortexhub.core.bus import Plugin, PluginSpec, SetupContext, Signal, Status
 from vortexhub.core.bus.time import to_s
 from vortexhub.core.config.mass import MassProperties
 from vortexhub.core.signals import MASS, shared
+from vortexhub.plugins.jsbsim.checkpoint import Journal, checkpoint, restore
 from vortexhub.plugins.jsbsim.config import JSBSimConfig
 
 __all__ = ["JSBSimPlugin"]
@@ -80,8 +81,8 @@ class JSBSimPlugin(Plugin):
                                                 k.static_friction, k.dynamic_friction)
                                   for k in c.ground.contacts))
         self.mass_props = mass
-        self.fdm = JSBSimBody(body, dt=dt, earth=c.earth,
-                              integrators=Integrators(**c.integrators.model_dump()))
+        self.fdm = Journal(JSBSimBody(body, dt=dt, earth=c.earth,
+                                      integrators=Integrators(**c.integrators.model_dump())))
         self._log = ctx.log
         self._dt_ns = ctx.dt_ns * ctx.period
         self._const = np.array([*c.constant_force_B, *c.constant_moment_B], dtype=float)
@@ -170,6 +171,15 @@ class JSBSimPlugin(Plugin):
 
     def _record(self, s, CL: float, CD: float) -> None:
         self._history.append((s.t, s.gamma, s.airspeed, s.alpha, CL, CD))
+
+    def checkpoint(self) -> dict:
+        """The FDM's input journal and the plugin's state (restored by deterministic replay,
+        :mod:`vortexhub.plugins.jsbsim.checkpoint`)."""
+        return checkpoint(self)
+
+    def restore(self, state: dict) -> None:
+        """Replay a :meth:`checkpoint` on the freshly initialised FDM of a new run."""
+        restore(self, state)
 
     def finalize(self, reason: str) -> None:
         fdm = getattr(self, "fdm", None)
