@@ -2,7 +2,7 @@
 
 ```yaml
 engine:
-  rho: 0.93                                   # air density [kg/m^3]
+  rho: 0.93                                   # air density [kg/m^3] (default: atmo/rho)
   freestream_N: [0, 0, 0]                     # wind [m/s] (still air: the vehicle moves)
   state: {v_N: [49.7, 0, 0], euler_deg: [0, 4.2, 0]}   # used where no driver publishes one
   vehicle: {include: vehicles/weber_wing.yaml}
@@ -115,8 +115,9 @@ class EngineSettings(StrictModel):
 
     Parameters
     ----------
-    rho : float
-        Air density [kg/m^3].
+    rho : float, optional
+        Air density [kg/m^3]. None (not given): the engine reads the optional input
+        ``atmo/rho`` (an atmosphere model such as JSBSim's), else 1.225 (ISA sea level).
     freestream_N : tuple of 3 float
         Uniform wind [m/s], the one freestream of the scenario: the lifting surfaces see it and
         the VPM convects the wake (and the initial fields) with it.
@@ -135,7 +136,8 @@ class EngineSettings(StrictModel):
         logger records each field the engine publishes, the ring monitor samples them.
     """
 
-    rho: float = Field(default=1.225, gt=0, description="air density [kg/m^3]")
+    rho: float | None = Field(default=None, gt=0,
+                              description="air density [kg/m^3] (default: atmo/rho, else 1.225)")
     freestream_N: Vec3 = (0.0, 0.0, 0.0)
     reference_speed: float | None = Field(
         default=None, gt=0, description="speed for the coefficients [m/s] (default: airspeed)")
