@@ -1,4 +1,4 @@
-"""Typed models of a scenario file (``docs/design.md`` §4).
+"""Typed models of a scenario file (``docs/design.md`` §6).
 
 ```yaml
 case: swept_wing                 # written to summary.json (default: the file name)

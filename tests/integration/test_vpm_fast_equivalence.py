@@ -112,7 +112,7 @@ def check_wing(steps, accuracy, calls, tmp_path):
     n_direct = calls["direct"]
     cl_f, cd_f, n_f = wing_figures("fast", steps, accuracy, tmp_path / "fast")
     # the wake (every VPM stage and relaxation: 4 per step) runs on the fast evaluator; the
-    # few hundred control points may stay direct (vortexhub.core.engine.surfaces.DIRECT_PAIRS)
+    # few hundred control points may stay direct (vortexhub.core.vpm.evaluate.PROBE_DIRECT_PAIRS)
     assert calls["fast"] >= 4 * steps
     assert calls["direct"] - n_direct <= steps
     # the wake has grown to a few thousand particles, and the lift is the steady one
