@@ -185,6 +185,10 @@ def check(config: ConfigArg, set_: SetOpt = None) -> None:
     except ConfigError as exc:
         _report_problems(exc)
         raise typer.Exit(EXIT_CONFIG) from None
+    from vortexhub.core.config.warnings import scenario_warnings
+
+    for line in scenario_warnings(scenario):
+        _say(f"[yellow]warning[/]: {escape(line)}", err_console)
     run = scenario.run
     typer.echo(f"OK: {scenario.file}: case {scenario.case}, {run.n_steps} steps of {run.dt:g} s "
                f"({run.n_steps * run.dt:.6g} s), plugins: {', '.join(scenario.plugins)}")

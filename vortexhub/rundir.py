@@ -43,6 +43,11 @@ class RunResult:
         return 1 if self.report.status >= Status.FAILED else 0
 
     @property
+    def status(self) -> str:
+        """``OK``, ``WARNING``, ``TERMINATE`` or ``FAILED``."""
+        return self.summary["status"]
+
+    @property
     def figures(self) -> dict:
         """The case's figures (``summary["figures"]``)."""
         return self.summary["figures"]

@@ -29,6 +29,7 @@ is ``Simulation(...).run(progress)``.
 from __future__ import annotations
 
 import datetime as _dt
+import logging
 import time
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
@@ -39,6 +40,7 @@ import numpy as np
 from vortexhub.core.bus import Bus, BusBuildError, Connection, Plugin, RunReport, Signal
 from vortexhub.core.bus.checkpoint import load_checkpoint, save_checkpoint
 from vortexhub.core.config import ConfigError, ConfigProblem, Scenario, load_scenario
+from vortexhub.core.config.warnings import scenario_warnings
 from vortexhub.rundir import (
     RunLog,
     RunResult,
@@ -200,6 +202,8 @@ class Simulation:
         self.run_dir = make_run_dir(self.scenario.name, self.out, self.runs_root)
         self.bus.run_dir = self.run_dir
         self._log = RunLog(self.run_dir)
+        for line in scenario_warnings(self.scenario):
+            logging.getLogger("vortexhub").warning("%s", line)
         self.bus.start()
         if self._restart_state is not None and not self.bus.done:
             self.bus.restore(self._restart_state)
@@ -253,6 +257,8 @@ class Simulation:
         if self.result is not None:
             return self.result
         self.start()
+        if not self.bus.done:
+            self.bus.stop(f"finished by the caller after tick {self.bus.tick - 1}")
         collected: dict[str, Any] = {"figures": {}, "failures": {}}
 
         def before_finalize(report: RunReport) -> None:

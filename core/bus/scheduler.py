@@ -252,6 +252,11 @@ class Bus:
         """Whether the run has ended: the last tick was computed, or a plugin stopped it."""
         return self._stop is not None or self.tick > self.steps
 
+    def stop(self, reason: str) -> None:
+        """End the run early on purpose (status unchanged); ``close`` reports ``reason``."""
+        if self._stop is None:
+            self._stop = reason
+
     def interrupt(self, reason: str = "interrupted") -> None:
         """Stop the run from outside (Ctrl-C): it will be summarised, finalized and FAILED."""
         self._stop = reason
