@@ -33,6 +33,7 @@ from pydantic import Field, ValidationInfo, field_validator
 from vortexhub.core.bus import Observer, PluginSpec, Role, SetupContext, Signal, Snapshot
 from vortexhub.core.bus.time import to_s
 from vortexhub.core.config.base import StrictModel
+from vortexhub.core.signals import shared
 
 SPAN_COORDINATES = ("eta_span", "y_span", "span_y", "eta", "y", "s_span", "r_span")
 _VECTORS = ("aero/force_B", "aero/moment_B")
@@ -146,8 +147,7 @@ class AeroMonitor(Observer):
     Config = AeroMonitorConfig
 
     def spec(self) -> PluginSpec:
-        inputs = [Signal("aero/CL", optional=True, doc="lift coefficient, whole vehicle"),
-                  Signal("aero/CD", optional=True, doc="drag coefficient, whole vehicle")]
+        inputs = [shared("aero/CL", optional=True), shared("aero/CD", optional=True)]
         return PluginSpec(inputs=inputs, role=Role.OBSERVER, observe_all=True,
                           doc=self.doc_line())
 

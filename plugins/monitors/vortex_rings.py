@@ -24,8 +24,9 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from vortexhub.core.bus import Observer, PluginSpec, Role, Signal, Snapshot
+from vortexhub.core.bus import Observer, PluginSpec, Role, Snapshot
 from vortexhub.core.config.base import StrictModel
+from vortexhub.core.signals import shared
 from vortexhub.core.vpm.init_fields import saffman_constant
 
 
@@ -103,9 +104,8 @@ class VortexRingMonitor(Observer):
     Config = VortexRingMonitorConfig
 
     def spec(self) -> PluginSpec:
-        return PluginSpec(inputs=[Signal("aero/particles", "1", (-1, 7), frame="N", start=None,
-                                         doc="particle rows x, y, z, Γx, Γy, Γz, σ")],
-                          role=Role.OBSERVER, doc=self.doc_line())
+        return PluginSpec(inputs=[shared("aero/particles")], role=Role.OBSERVER,
+                          doc=self.doc_line())
 
     def initialize(self, t_ns: int) -> None:
         self._t: list[float] = []

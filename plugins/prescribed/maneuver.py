@@ -55,6 +55,7 @@ from vortexhub.core.kinematics.frames import (
     rotate_B_to_N,
 )
 from vortexhub.core.kinematics.timefunc import Quantity, TimeFunction, time_function
+from vortexhub.core.signals import shared, tilt_signal
 
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_\-]*$")
 _SIGNAL = re.compile(r"^[A-Za-z_][\w\-]*(/[A-Za-z_][\w\-]*)+$")
@@ -131,20 +132,11 @@ class PrescribedManeuver(Plugin):
         c = self.config
         with np.errstate(all="ignore"):
             s0 = self._state(0.0, np.array(self._position_start(), dtype=float))
-        outs = [
-            Signal("vehicle/position_N", "m", (3,), frame="N", start=s0["vehicle/position_N"],
-                   doc="position of the reference point, NED"),
-            Signal("vehicle/q_NB", "1", (4,), start=s0["vehicle/q_NB"],
-                   doc="attitude quaternion, scalar first, rotates B vectors into N"),
-            Signal("vehicle/euler", "rad", (3,), start=s0["vehicle/euler"],
-                   doc="roll, pitch, yaw (3-2-1)"),
-            Signal("vehicle/v_N", "m/s", (3,), frame="N", start=s0["vehicle/v_N"],
-                   doc="velocity of the reference point"),
-            Signal("vehicle/omega_B", "rad/s", (3,), frame="B", start=s0["vehicle/omega_B"],
-                   doc="body rates p, q, r"),
-        ]
-        outs += [Signal(f"vehicle/tilt/{name}", "rad", (), start=s0[f"vehicle/tilt/{name}"],
-                        doc=f"tilt angle of {name}") for name in c.tilt]
+        outs = [shared(name, start=s0[name]) for name in
+                ("vehicle/position_N", "vehicle/q_NB", "vehicle/euler", "vehicle/v_N",
+                 "vehicle/omega_B")]
+        outs += [tilt_signal(name, start=s0[f"vehicle/tilt/{name}"],
+                             doc=f"tilt angle of {name}") for name in c.tilt]
         outs += [Signal(name, sig.unit, (), start=s0[name], doc=sig.doc)
                  for name, sig in c.signals.items()]
         return PluginSpec(outputs=outs, feedthrough=False, doc=self.doc_line())
