@@ -2,7 +2,7 @@
 
 Step order (docs/design.md §5); the VPM-only mode (no vehicle) runs step 7 only:
 
-1. move the geometry to the vehicle state; tilt the tilting systems; rotate the rotors
+1. move the geometry to the vehicle state; tilt the tilting systems (no rotors yet)
 2. kinematic velocity of every control point from its displacement over the step
 3. shed trailing-circulation particles from every wake-shedding edge
 4. solve every lifting surface with freestream + VPM-induced + kinematic velocity
@@ -15,7 +15,10 @@ Timing on the bus: steps 1-6 run once per tick at t_k, on the first of ``get_out
 state at t_k (feedthrough); step 7 runs in ``do_step`` and takes the wake to t_k+1. The vehicle
 inputs are optional: where no plugin publishes them, the vehicle flies the ``engine.state`` of
 the scenario at constant velocity and body rates (``position_N = p0 + v_N t``,
-``q_NB = q0 ⊗ exp(omega_B t / 2)``).
+``q_NB = q0 ⊗ exp(omega_B t / 2)``). The air density is ``engine.rho``, else the optional input
+``atmo/rho`` (an atmosphere model such as JSBSim's), else 1.225 kg/m^3.
+The engine provides the setup-time resource ``vehicle/mass`` (its vehicle's ``mass:`` block)
+to plugins that require it (free-flight dynamics).
 The surface part lives in :mod:`vortexhub.core.engine.surfaces`.
 """
 
