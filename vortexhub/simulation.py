@@ -141,6 +141,11 @@ class Simulation:
         if restart is not None:  # read and checked before anything is made
             self._restart_state = load_checkpoint(restart, config=self.scenario.resolved())
         self.bus = build_bus(self.scenario)
+        if checkpoint_every is not None or restart is not None:
+            cannot = self.bus.checkpoint_problems()
+            if cannot:
+                raise ConfigError([ConfigProblem(self.scenario.file, "checkpoints", p)
+                                   for p in cannot])
         self.out, self.runs_root = out, runs_root
         self.checkpoint_every = checkpoint_every
         self.run_dir: Path | None = None
