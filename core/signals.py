@@ -20,8 +20,8 @@ from vortexhub.core.bus.resource import Resource
 from vortexhub.core.bus.signal import Signal
 from vortexhub.core.config.mass import MassProperties
 
-__all__ = ["CATALOGUE", "MASS", "PATTERNS", "RESOURCES", "catalogue_table", "frame_of", "shared",
-           "surface_signal", "tilt_signal"]
+__all__ = ["CATALOGUE", "MASS", "PATTERNS", "RESOURCES", "RUN_CONFIG", "catalogue_table",
+           "frame_of", "shared", "surface_signal", "tilt_signal"]
 
 #: Shared fixed-name signals, by name.
 CATALOGUE: dict[str, Signal] = {s.name: s for s in (
@@ -79,8 +79,12 @@ PATTERNS: dict[str, tuple[str, tuple, str | None, str]] = {
 MASS = Resource("vehicle/mass", MassProperties,
                 doc="mass, CG and inertia of the vehicle (a vehicle file's mass: block)")
 
+#: Setup-time resource the front end provides: the resolved scenario (``summary.json``'s
+#: ``config``), for plugins that record it (the MCAP logger).
+RUN_CONFIG = Resource("run/config", dict, doc="the resolved scenario, every default filled in")
+
 #: Shared resources, by name.
-RESOURCES: dict[str, Resource] = {MASS.name: MASS}
+RESOURCES: dict[str, Resource] = {MASS.name: MASS, RUN_CONFIG.name: RUN_CONFIG}
 
 _OWN = {"start", "optional", "doc"}
 

@@ -41,6 +41,7 @@ from vortexhub.core.bus import Bus, BusBuildError, Connection, Plugin, RunReport
 from vortexhub.core.bus.checkpoint import load_checkpoint, save_checkpoint
 from vortexhub.core.config import ConfigError, ConfigProblem, Scenario, load_scenario
 from vortexhub.core.config.warnings import scenario_warnings
+from vortexhub.core.signals import RUN_CONFIG
 from vortexhub.rundir import (
     RunLog,
     RunResult,
@@ -80,7 +81,8 @@ def build_bus(scenario: Scenario, run_dir: Path | None = None) -> Bus:
     bus = Bus(plugins, scenario.run.dt_ns, scenario.run.n_steps, connections,
               periods={n: e.period for n, e in scenario.plugins.items() if e.period},
               on_error={n: e.on_error for n, e in scenario.plugins.items()},
-              run_dir=run_dir, case=scenario.case)
+              run_dir=run_dir, case=scenario.case,
+              resources={RUN_CONFIG.name: scenario.resolved()})
     try:
         bus.build()
     except BusBuildError as exc:

@@ -23,7 +23,7 @@ from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["DeclaredView", "Resource", "resolve_resources"]
+__all__ = ["HOST", "DeclaredView", "Resource", "resolve_resources"]
 
 
 @dataclass(frozen=True)
@@ -107,8 +107,11 @@ class DeclaredView(Mapping[str, Any]):
         return f"DeclaredView({self._plugin!r}, {self._kind}s={sorted(self._values)})"
 
 
-def resolve_resources(plugins: Mapping[str, Any],
-                      specs: Mapping[str, Any]) -> tuple[dict[str, Any], list[str]]:
+HOST = "the run"  # provider name of the resources the front end gives the bus
+
+
+def resolve_resources(plugins: Mapping[str, Any], specs: Mapping[str, Any],
+                      host: Mapping[str, Any] | None = None) -> tuple[dict[str, Any], list[str]]:
     """Collect the provided resources, check their types, match every requirement.
 
     Parameters
@@ -117,6 +120,8 @@ def resolve_resources(plugins: Mapping[str, Any],
         Plugins by name (``resources()`` is called on those whose spec provides something).
     specs : Mapping[str, PluginSpec]
         Their specs.
+    host : Mapping[str, Any], optional
+        Resources the front end provides (``run/config``: the resolved scenario).
 
     Returns
     -------
@@ -127,8 +132,8 @@ def resolve_resources(plugins: Mapping[str, Any],
         without a provider, a ``resources()`` that raised.
     """
     problems: list[str] = []
-    values: dict[str, Any] = {}
-    providers: dict[str, str] = {}
+    values: dict[str, Any] = dict(host or {})
+    providers: dict[str, str] = {k: HOST for k in values}
     for name, spec in specs.items():
         if not spec.provides:
             continue

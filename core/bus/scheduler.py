@@ -131,6 +131,8 @@ class Bus:
         Per plugin name: period override [ticks]; error policy (abort|disable|ignore).
     run_dir : Path, optional
         Run folder given to plugins.
+    resources : Mapping, optional
+        Setup-time resources the front end provides (``run/config``), by name.
     case : str
         Case name.
     record_trace : bool
@@ -141,7 +143,8 @@ class Bus:
                  connections: list[Connection] | None = None,
                  periods: Mapping[str, int] | None = None,
                  on_error: Mapping[str, str] | None = None,
-                 run_dir: Path | None = None, case: str = "", record_trace: bool = False):
+                 run_dir: Path | None = None, case: str = "", record_trace: bool = False,
+                 resources: Mapping[str, Any] | None = None):
         names = [p.name for p in plugins]
         dupes = sorted({n for n in names if names.count(n) > 1})
         if dupes:
@@ -158,6 +161,7 @@ class Bus:
         self.trace: list[tuple[str, str, int]] = []
         self.specs: dict[str, PluginSpec] = {}
         self.resources: dict[str, object] = {}
+        self._host_resources = dict(resources or {})
         self._periods = dict(periods or {})
         self._on_error = dict(on_error or {})
         self.wiring: Wiring | None = None
@@ -194,7 +198,8 @@ class Bus:
             if spec.role == Role.OBSERVER and not isinstance(p, Observer):
                 problems.append(f"plugin '{name}': role observer needs an Observer subclass")
             self.specs[name] = spec
-        self.resources, found = resolve_resources(self.plugins, self.specs)
+        self.resources, found = resolve_resources(self.plugins, self.specs,
+                                                  self._host_resources)
         problems += found
         if problems:
             raise BusBuildError(problems)

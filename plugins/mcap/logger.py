@@ -11,9 +11,10 @@ metadata: ``docs/mcap.md``):
   one logged writes nothing), optionally thinned by an ``every`` glob;
 - ``/aero/lifting_lines_N`` as ``foxglove.SceneUpdate`` and ``/tf`` (world -> vehicle) as
   ``foxglove.FrameTransform`` every ``geometry_every`` ticks, in the z-up viewer frame;
-- metadata ``vortexhub.run`` (clock, case) at setup; at finalize, from the summary the runner
-  hands over through :meth:`McapLogger.on_summary`, ``vortexhub.scenario`` (the resolved config,
-  its ``config``, also the attachment ``scenario.json``) and ``vortexhub.summary`` (+
+- metadata ``vortexhub.run`` (clock, case) and ``vortexhub.scenario`` (the resolved config from
+  the ``run/config`` resource, also the attachment ``scenario.json``) at setup, so that a killed
+  run's log has them; at finalize, from the summary the runner hands over through
+  :meth:`McapLogger.on_summary`, ``vortexhub.summary`` (+
   ``summary.json``); and ``vortexhub.status`` (final statuses, reason, health transitions with
   their ticks).
 
@@ -41,6 +42,7 @@ from vortexhub.core.bus.plugin import Observer, PluginSpec, Role, SetupContext, 
 from vortexhub.core.bus.signal import Signal
 from vortexhub.core.bus.status import Status
 from vortexhub.core.config.base import StrictModel
+from vortexhub.core.signals import RUN_CONFIG
 from vortexhub.plugins.mcap.foxglove import SCHEMAS
 
 TF_TOPIC = "/tf"
@@ -106,9 +108,11 @@ class McapLogger(Observer):
         self._events: list[dict] = []
         self._ticks_seen = 0
         self._last_cloud: np.ndarray | None = None
+        self._scenario_written = False
 
     def spec(self) -> PluginSpec:
         return PluginSpec(role=Role.OBSERVER, observe_all=True,
+                          requires=[RUN_CONFIG.with_optional(True)],
                           doc="MCAP log of every signal, the particle field and the vehicle")
 
     # ------------------------------------------------------------------ setup
@@ -202,6 +206,17 @@ class McapLogger(Observer):
             "vortexhub_version": _version(), "time": "simulation clock [ns] from t = 0",
             "started_utc": datetime.now(UTC).isoformat(timespec="seconds"),
             "view_frame": codec.VIEW_FRAME_DOC})
+        if RUN_CONFIG.name in ctx.resources:  # at setup, so that a killed run's log has it
+            self._write_scenario(ctx.resources[RUN_CONFIG.name])
+
+    def _write_scenario(self, config: Mapping[str, Any]) -> None:
+        """``vortexhub.scenario`` metadata and the ``scenario.json`` attachment (once)."""
+        if self._scenario_written:
+            return
+        scenario = json.dumps(config, default=str, indent=1)
+        self._w.add_metadata("vortexhub.scenario", {"json": scenario})
+        self._w.add_attachment("scenario.json", scenario.encode())
+        self._scenario_written = True
 
     # ------------------------------------------------------------------ per tick
     def observe(self, snap: Snapshot) -> None:
@@ -279,9 +294,7 @@ class McapLogger(Observer):
                 "events": json.dumps(self._events),
                 "finalized_utc": datetime.now(UTC).isoformat(timespec="seconds")})
             if self._summary is not None and self._summary.get("config") is not None:
-                scenario = json.dumps(self._summary["config"], default=str, indent=1)
-                self._w.add_metadata("vortexhub.scenario", {"json": scenario})
-                self._w.add_attachment("scenario.json", scenario.encode())
+                self._write_scenario(self._summary["config"])
             if self._summary is not None:
                 text = json.dumps(self._summary, default=str, indent=1)
                 self._w.add_metadata("vortexhub.summary", {

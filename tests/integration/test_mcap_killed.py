@@ -43,7 +43,8 @@ CHILD = textwrap.dedent("""
             self.k += 1
 
     log = McapLogger("log", CONFIG)
-    Bus([Src("src"), log], 1_000_000, 1000, run_dir=Path(sys.argv[1]), case="killed").run()
+    Bus([Src("src"), log], 1_000_000, 1000, run_dir=Path(sys.argv[1]), case="killed",
+        resources={"run/config": {"case": "killed"}}).run()
 """)
 
 
@@ -78,7 +79,7 @@ def test_killed_writer_keeps_every_flushed_chunk(tmp_path):
     assert np.array_equal(rec["src/s"].values, np.arange(n_kept) * 0.5)
     assert rec["src/v_N"].frame == "N" and rec["src/v_N"].unit == "m/s"
     assert rec.run["case"] == "killed"  # metadata written at setup survives too
-    assert rec.scenario == {}  # the resolved config comes with the summary, at finalize
+    assert rec.scenario == {"case": "killed"}  # the run/config resource, written at setup
 
 
 @pytest.mark.parametrize("chunk_size", [1024, 4096])
