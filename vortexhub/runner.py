@@ -74,22 +74,8 @@ def run(source: str | Path | Mapping, overrides: Sequence[str] = (),
         base_dir: str | Path | None = None) -> RunResult:
     """Load, validate and run a scenario (the Python form of ``vortexhub run``).
 
-    Parameters
-    ----------
-    source : str, pathlib.Path or Mapping
-        A scenario file, a packaged scenario's name, or a mapping with a scenario's keys.
-    overrides : sequence of str
-        ``KEY=VALUE`` overrides (``run.steps=20``).
-    out : path, optional
-        Run folder (default ``runs/<name>-<UTC stamp>/``).
-    progress : callable, optional
-        ``progress(tick, t_ns, values)`` after every tick.
-    base_dir : path, optional
-        For a mapping: the folder its relative file names resolve against.
-
-    Raises
-    ------
-    ConfigError
-        Every problem of the scenario at once, before anything runs.
+    ``source``, ``overrides`` and ``base_dir`` are those of :func:`check`; ``out`` and
+    ``progress`` those of :func:`run_scenario`. Raises ``ConfigError`` with every problem of
+    the scenario at once, before anything runs.
     """
     return run_scenario(load_scenario(source, overrides, base_dir=base_dir), out, progress)
