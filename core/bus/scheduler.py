@@ -49,7 +49,6 @@ import logging
 import time
 from collections import deque
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -65,53 +64,13 @@ from vortexhub.core.bus.checkpoint import (
 )
 from vortexhub.core.bus.graph import Connection, Wiring, resolve
 from vortexhub.core.bus.plugin import Observer, Plugin, PluginSpec, Role, SetupContext, Snapshot
+from vortexhub.core.bus.report import PluginReport, RunReport
 from vortexhub.core.bus.resource import DeclaredView, resolve_resources
 from vortexhub.core.bus.signal import Signal
 from vortexhub.core.bus.status import BusBuildError, PluginError, Status, Terminate
 
 HEALTH_PREFIX = "bus/health/"
 ON_ERROR = ("abort", "disable", "ignore")
-
-
-@dataclass
-class PluginReport:
-    """Outcome of one plugin."""
-
-    name: str
-    role: str
-    status: Status = Status.OK
-    message: str = ""
-    error: PluginError | None = None
-
-    def to_dict(self) -> dict:
-        """JSON-friendly form."""
-        return {"role": self.role, "status": self.status.name, "message": self.message}
-
-
-@dataclass
-class RunReport:
-    """Outcome of a run."""
-
-    status: Status
-    steps: int
-    t_end_ns: int
-    wall_s: float
-    reason: str
-    plugins: dict[str, PluginReport]
-    errors: list[PluginError] = field(default_factory=list)
-    trace: list[tuple[str, str, int]] = field(default_factory=list)
-
-    @property
-    def t_end_s(self) -> float:
-        """Simulation time reached [s]."""
-        return self.t_end_ns / 1e9
-
-    def to_dict(self) -> dict:
-        """JSON-friendly form."""
-        return {"status": self.status.name, "steps": self.steps, "t_end_s": self.t_end_s,
-                "wall_s": self.wall_s, "reason": self.reason,
-                "plugins": {n: r.to_dict() for n, r in self.plugins.items()},
-                "errors": [str(e) for e in self.errors]}
 
 
 class Bus:
