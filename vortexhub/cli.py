@@ -204,6 +204,7 @@ class PluginRow:
     role: str = ""
     inputs: list[str] = field(default_factory=list)
     outputs: list[str] = field(default_factory=list)
+    resources: list[str] = field(default_factory=list)
     signals_note: str = ""
     error: str = ""
 
@@ -249,6 +250,9 @@ def describe_plugins() -> list[PluginRow]:
         row.outputs = [s.describe() for s in spec.outputs]
         if spec.observe_all:
             row.inputs.insert(0, "(observes every signal on the bus)")
+        row.resources = [f"provides {r.name} ({r.type.__name__})" for r in spec.provides]
+        row.resources += [f"requires {r.name} ({r.type.__name__}"
+                          f"{', optional' if r.optional else ''})" for r in spec.requires]
     return rows
 
 
@@ -267,7 +271,7 @@ def plugins() -> None:
         _say(f"  {escape(row.doc or '(no description)')}  [dim]({row.role})[/]")
         if row.signals_note:
             _say(f"  [yellow]{escape(row.signals_note)}[/]")
-        for label, sigs in (("in ", row.inputs), ("out", row.outputs)):
+        for label, sigs in (("in ", row.inputs), ("out", row.outputs), ("res", row.resources)):
             if sigs:
                 _say(f"  {label}: " + "\n       ".join(escape(s) for s in sigs))
 
