@@ -114,12 +114,15 @@ def load_checkpoint(path: str | Path, config: Mapping[str, Any] | None = None) -
         for another config.
     """
     path = Path(path)
-    with open(path, "rb") as fh:
-        try:
+    try:
+        with open(path, "rb") as fh:
             data = pickle.load(fh)
-        except (pickle.UnpicklingError, EOFError, AttributeError, ImportError) as exc:
-            raise CheckpointError([f"not a readable checkpoint ({type(exc).__name__}: {exc})"],
-                                  str(path)) from exc
+    except OSError as exc:
+        raise CheckpointError([f"cannot read the file ({exc.strerror or exc})"],
+                              str(path)) from exc
+    except (pickle.UnpicklingError, EOFError, AttributeError, ImportError) as exc:
+        raise CheckpointError([f"not a readable checkpoint ({type(exc).__name__}: {exc})"],
+                              str(path)) from exc
     if not isinstance(data, dict) or data.get("format") != _MAGIC:
         raise CheckpointError(["not a vortexhub checkpoint file"], str(path))
     if data.get("version") != FORMAT_VERSION:

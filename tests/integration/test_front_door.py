@@ -111,3 +111,27 @@ def test_checkpoint_every_and_restart_give_the_uninterrupted_figures(tmp_path):
     again = vortexhub.Simulation("glider_freeflight", overrides, out=tmp_path / "again",
                                  restart=saved)
     assert again.run().figures == whole.figures
+
+
+def test_cli_checkpoint_and_restart(tmp_path):
+    """`vortexhub run --checkpoint-every` then `--restart FILE`: the uninterrupted figures; a
+    missing or foreign checkpoint is refused with exit 2 before a run folder is made."""
+    base = ["run", "vortex_ring", "--quiet", "--set", "run.steps=10"]
+    runner = CliRunner()
+    plain = runner.invoke(app, [*base, "--out", str(tmp_path / "plain")])
+    saved = runner.invoke(app, [*base, "--checkpoint-every", "4", "--out", str(tmp_path / "a")])
+    assert plain.exit_code == 0 and saved.exit_code == 0, saved.output
+    again = runner.invoke(app, [*base, "--restart", str(tmp_path / "a" / "checkpoint.pkl"),
+                                "--out", str(tmp_path / "b")])
+    assert again.exit_code == 0, again.output
+    figures = [json.loads((tmp_path / d / "summary.json").read_text())["figures"]
+               for d in ("plain", "b")]
+    assert figures[0] == figures[1]
+    missing = runner.invoke(app, [*base, "--restart", str(tmp_path / "nope.pkl"),
+                                  "--out", str(tmp_path / "c")])
+    assert missing.exit_code == 2 and "cannot read the file" in missing.output
+    foreign = runner.invoke(app, [*base, "--set", "run.dt=0.01", "--restart",
+                                  str(tmp_path / "a" / "checkpoint.pkl"),
+                                  "--out", str(tmp_path / "d")])
+    assert foreign.exit_code == 2 and "differs at run.dt" in foreign.output
+    assert not (tmp_path / "c").exists() and not (tmp_path / "d").exists()
