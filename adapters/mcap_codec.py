@@ -12,14 +12,19 @@ signal shape                message                                 Foxglove plo
 ``(3,)``                    ``{"x": .., "y": .., "z": ..}``         ``/aero/force_B.x``
 ``(3,)`` named ``*euler``   ``{"roll": .., "pitch": .., "yaw": ..}`` ``/vehicle/euler.pitch``
 ``(4,)`` named ``q_*``      ``{"w": .., "x": .., "y": .., "z": ..}`` ``/vehicle/q_NB.w``
-other fixed shapes          ``{"values": nested list}``             ``/aero/wing/cl_span.values[3]``
-variable shapes             ``{"shape": [..], "values": nested}``   (for scripts)
+other fixed shapes          ``{"values": flat list}`` (C order)     ``/aero/wing/cl_span.values[3]``
+variable shapes             ``{"shape": [..], "values": flat}``     (for scripts)
 ``bus/health/<plugin>``     ``{"value": int, "status": "FAILED"}``  ``/bus/health/aero.value``
 ==========================  ======================================  =========================
 
-Non-finite floats (NaN, +-inf) are written as ``null`` (strict JSON, which Foxglove parses)
-and read back as NaN. Values stay in the bus frame (``N`` NED, ``B`` FRD); only the viewer
-channels below are converted.
+Every field has one plain JSON type (``number``, ``integer`` or ``boolean``, after the
+signal's dtype), so the schemas pass the open-source Foxglove-family schema parser, which
+refuses type unions and nested arrays. JSON has no NaN or infinity: a message whose value has
+non-finite entries carries ``"valid": false`` and ``"nonfinite": {"index": [i, ..], "kind":
+["nan" | "inf" | "-inf", ..]}`` (flat C-order indices); those entries are left out of a
+named-field message (a plot shows a gap, not a number) and hold ``0.0`` in a list. The reader
+puts them back exactly. A message without ``valid`` is valid. Values stay in the bus frame
+(``N`` NED, ``B`` FRD); only the viewer channels below are converted.
 
 Viewer frame ``world`` (z up): ``x_V = y_N`` (East), ``y_V = x_N`` (North), ``z_V = -z_N`` (Up),
 i.e. ENU from NED, ``v_V = C_VN v_N`` with ``C_VN = [[0,1,0],[1,0,0],[0,0,-1]]`` (a proper
@@ -35,7 +40,6 @@ import base64
 import math
 import re
 from collections.abc import Mapping
-from typing import Any
 
 import numpy as np
 
@@ -96,20 +100,16 @@ def layout_of(name: str, shape: tuple[int, ...], frame: str | None = None) -> st
     return "fields" if field_names(name, shape, frame) is not None else "values"
 
 
-def _clean(x: Any) -> Any:
-    """Nested lists with non-finite floats replaced by None."""
-    if isinstance(x, list):
-        return [_clean(v) for v in x]
-    if isinstance(x, float) and not math.isfinite(x):
+NONFINITE_KINDS = ("nan", "inf", "-inf")
+
+
+def _nonfinite(flat: np.ndarray) -> tuple[list[int], list[str]] | None:
+    """Flat indices and kinds (``nan``, ``inf``, ``-inf``) of the non-finite entries, or None."""
+    if flat.dtype.kind not in "fc" or np.isfinite(flat).all():
         return None
-    return x
-
-
-def _tolist(arr: np.ndarray) -> Any:
-    out = arr.tolist()
-    if arr.dtype.kind == "f" and not np.isfinite(arr).all():
-        out = _clean(out)
-    return out
+    idx = np.flatnonzero(~np.isfinite(flat))
+    kinds = ["nan" if np.isnan(flat[i]) else ("inf" if flat[i] > 0 else "-inf") for i in idx]
+    return idx.tolist(), kinds
 
 
 def make_encoder(name: str, shape: tuple[int, ...], frame: str | None = None,
@@ -117,7 +117,10 @@ def make_encoder(name: str, shape: tuple[int, ...], frame: str | None = None,
     """Return ``encode(value) -> dict`` for one signal (the layout is fixed per signal).
 
     ``status_names`` maps a health value to its name (``{3: "FAILED"}``, from the bus's
-    ``Status``); a value it does not name is written as its number.
+    ``Status``); a value it does not name is written as its number. A value with NaN or
+    +-inf entries gets ``"valid": false`` and ``"nonfinite": {"index": [..], "kind": [..]}``
+    (flat C-order indices); its named fields are left out and its list entries hold 0.0, so
+    every number in the message is a plain finite JSON number (see the module docstring).
     """
     layout = layout_of(name, shape, frame)
     if layout == "health":
@@ -127,86 +130,147 @@ def make_encoder(name: str, shape: tuple[int, ...], frame: str | None = None,
             i = int(v)
             return {"value": i, "status": names.get(i, str(i))}
         return enc_health
-    if layout == "value":
-        return lambda v: {"value": _tolist(np.asarray(v))}
-    if layout == "fields":
-        keys = field_names(name, shape, frame)
-        return lambda v: dict(zip(keys, _tolist(np.asarray(v)), strict=True))
-    if layout == "values":
-        return lambda v: {"values": _tolist(np.asarray(v))}
-    return lambda v: {"shape": list(np.shape(v)), "values": _tolist(np.asarray(v))}
+    keys = field_names(name, shape, frame) if layout == "fields" else None
+
+    def enc(v):
+        arr = np.asarray(v)
+        flat = arr.reshape(-1)
+        bad = _nonfinite(flat)
+        if bad is not None:
+            flat = flat.copy()
+            flat[bad[0]] = 0.0
+        vals = flat.tolist()
+        if layout == "value":
+            msg = {} if bad else {"value": vals[0]}
+        elif layout == "fields":
+            skip = set(bad[0]) if bad else ()
+            msg = {k: x for i, (k, x) in enumerate(zip(keys, vals, strict=True))
+                   if i not in skip}
+        elif layout == "values":
+            msg = {"values": vals}
+        else:
+            msg = {"shape": list(arr.shape), "values": vals}
+        if bad:
+            msg["valid"] = False
+            msg["nonfinite"] = {"index": bad[0], "kind": bad[1]}
+        return msg
+    return enc
 
 
 def _number_text(kind: str):
-    """Python scalar -> JSON text, exactly as ``json.dumps`` writes it (NaN/inf -> null)."""
+    """Python scalar -> JSON text, exactly as ``json.dumps`` writes it (finite values)."""
     if kind == "b":
         return lambda x: "true" if x else "false"
     if kind in "iu":
         return lambda x: str(int(x))
-    return lambda x: repr(float(x)) if math.isfinite(x) else "null"
+    return lambda x: repr(float(x))
 
 
 def make_serializer(name: str, shape: tuple[int, ...], dtype: str, frame: str | None = None,
                     status_names: Mapping[int, str] | None = None):
     """Return ``serialize(value) -> bytes``: the encoder's message as compact JSON.
 
-    Scalars, named vectors and health statuses are formatted directly (several times faster
-    than building a dict for ``json.dumps``); other layouts go through ``json.dumps``. Both give
-    the same text for the same value.
+    Finite scalars, named vectors and health statuses are formatted directly (several times
+    faster than building a dict for ``json.dumps``); other layouts and values with non-finite
+    entries go through ``json.dumps``. Both give the same text for the same value.
     """
     import json
 
     layout = layout_of(name, shape, frame)
-    num = _number_text(np.dtype(dtype).kind)
+    kind = np.dtype(dtype).kind
+    num = _number_text(kind)
     enc = make_encoder(name, shape, frame, status_names)
-    if layout == "value":
-        return lambda v: ('{"value":' + num(np.asarray(v).item()) + "}").encode()
+
+    def slow(v):
+        return json.dumps(enc(v), separators=(",", ":"), allow_nan=False).encode()
     if layout == "health":
-        return lambda v: json.dumps(enc(v), separators=(",", ":")).encode()
+        return slow
+    if layout == "value":
+        if kind in "fc":
+            return lambda v: (('{"value":' + num(x) + "}").encode() if math.isfinite(
+                x := np.asarray(v).item()) else slow(v))
+        return lambda v: ('{"value":' + num(np.asarray(v).item()) + "}").encode()
     if layout == "fields":
         keys = field_names(name, shape, frame)
         template = "{" + ",".join(f'"{k}":%s' for k in keys) + "}"
+        if kind in "fc":
+            def fields_float(v):
+                xs = np.asarray(v).tolist()
+                if all(map(math.isfinite, xs)):
+                    return (template % tuple(map(num, xs))).encode()
+                return slow(v)
+            return fields_float
         return lambda v: (template % tuple(num(x) for x in np.asarray(v).tolist())).encode()
-    return lambda v: json.dumps(enc(v), separators=(",", ":"), allow_nan=False).encode()
+    return slow
 
 
 def decode(layout: str, obj: dict, shape: tuple[int, ...], dtype: str,
            fields: list[str] | None = None) -> np.ndarray:
     """Inverse of the encoder: a JSON message back to an array of the signal's dtype.
 
-    ``fields`` are the field names of a ``fields`` layout (channel metadata ``fields``).
+    ``fields`` are the field names of a ``fields`` layout (channel metadata ``fields``);
+    ``nonfinite`` entries are put back as NaN, +inf or -inf. A message of the old form (lists
+    nested by shape, ``null`` for a non-finite float) reads too.
     """
+    bad = obj.get("nonfinite")
     if layout in ("value", "health"):
-        raw = obj["value"]
+        raw, fixed = obj.get("value", 0.0), ()
     elif layout == "fields":
-        raw = [obj[k] for k in fields]
+        raw, fixed = [obj.get(k, 0.0) for k in fields], (len(fields),)
     elif layout == "values":
-        raw = obj["values"]
+        raw, fixed = obj["values"], shape
     else:
-        raw = obj["values"]
-        fixed = tuple(obj["shape"])
-        if np.size(raw) == 0:
-            return np.zeros(fixed, dtype=dtype)
+        raw, fixed = obj["values"], tuple(obj["shape"])
     kind = np.dtype(dtype).kind
     if kind in "fc":
         arr = np.array(raw, dtype=object)
-        arr[arr == None] = np.nan  # noqa: E711 - elementwise test of JSON nulls
-        return arr.astype(dtype)
-    return np.asarray(raw, dtype=dtype)
+        arr[arr == None] = np.nan  # noqa: E711 - JSON nulls of logs written before
+        arr = arr.astype(dtype)
+    else:
+        arr = np.asarray(raw, dtype=dtype)
+    if bad:
+        arr = arr.reshape(-1).copy()
+        arr[bad["index"]] = [float(k) for k in bad["kind"]]
+    return arr.reshape(fixed)
 
 
-def schema_name(name: str, shape: tuple[int, ...], frame: str | None = None) -> str:
-    """Name of the JSON schema shared by every signal of the same layout."""
+def schema_name(name: str, shape: tuple[int, ...], frame: str | None = None,
+                dtype: str = "float64") -> str:
+    """Name of the JSON schema shared by every signal of the same layout and element type.
+
+    ``vortexhub.value``, ``vortexhub.xyz`` ... for floats; ``.integer`` or ``.boolean``
+    appended for integer and boolean signals (``vortexhub.value.boolean``).
+    """
     layout = layout_of(name, shape, frame)
     if layout == "fields":  # vortexhub.xyz, .rpy, .wxyz
-        return "vortexhub." + "".join(k[0] for k in field_names(name, shape, frame))
-    return f"vortexhub.{layout}"
+        base = "vortexhub." + "".join(k[0] for k in field_names(name, shape, frame))
+    else:
+        base = f"vortexhub.{layout}"
+    elem = _element_type(dtype)
+    return base if layout == "health" or elem == "number" else f"{base}.{elem}"
 
 
-def json_schema(name: str, shape: tuple[int, ...], frame: str | None = None) -> dict:
-    """JSON schema of a signal's messages (units and frames are in the channel metadata)."""
+def _element_type(dtype: str) -> str:
+    kind = np.dtype(dtype).kind
+    return "boolean" if kind == "b" else "integer" if kind in "iu" else "number"
+
+
+_NONFINITE_SCHEMA = {
+    "type": "object", "description": "entries that are NaN or +-inf (flat C-order index)",
+    "properties": {"index": {"type": "array", "items": {"type": "integer", "minimum": 0}},
+                   "kind": {"type": "array", "items": {"type": "string",
+                                                       "enum": list(NONFINITE_KINDS)}}}}
+
+
+def json_schema(name: str, shape: tuple[int, ...], frame: str | None = None,
+                dtype: str = "float64") -> dict:
+    """JSON schema of a signal's messages (units and frames are in the channel metadata).
+
+    One plain type per field (``number``, ``integer`` or ``boolean`` after the signal's dtype;
+    no type unions, no nested arrays), as the open-source Foxglove-family viewers require.
+    """
     layout = layout_of(name, shape, frame)
-    num = {"type": ["number", "null"]}
+    num = {"type": _element_type(dtype)}
     if layout == "health":
         props = {"value": {"type": "integer"}, "status": {"type": "string"}}
     elif layout == "value":
@@ -214,11 +278,18 @@ def json_schema(name: str, shape: tuple[int, ...], frame: str | None = None) -> 
     elif layout == "fields":
         props = {k: num for k in field_names(name, shape, frame)}
     elif layout == "values":
-        props = {"values": {"type": "array"}}
+        props = {"values": {"type": "array", "items": num,
+                            "description": f"row-major (C order), shape {list(shape)}"}}
     else:
-        props = {"shape": {"type": "array", "items": {"type": "integer"}},
-                 "values": {"type": "array"}}
-    return {"title": schema_name(name, shape, frame), "type": "object", "properties": props}
+        props = {"shape": {"type": "array", "items": {"type": "integer", "minimum": 0}},
+                 "values": {"type": "array", "items": num,
+                            "description": "row-major (C order), of the message's shape"}}
+    if num["type"] == "number" and layout != "health":
+        props["valid"] = {"type": "boolean",
+                          "description": "false when some entry is NaN or +-inf"}
+        props["nonfinite"] = _NONFINITE_SCHEMA
+    return {"title": schema_name(name, shape, frame, dtype), "type": "object",
+            "properties": props}
 
 
 # ------------------------------------------------------------------------ viewer frame

@@ -69,7 +69,15 @@ LINE_PRIMITIVE = {
         "indices": {"type": "array", "items": _INT},
     },
 }
-_ANY_ARRAY = {"type": "array", "items": {"type": "object"}}
+
+
+def _primitives(kind: str) -> dict:
+    """Array of a primitive the logger leaves empty (every object names its properties)."""
+    return {"type": "array", "items": {"title": f"foxglove.{kind}Primitive", "type": "object",
+                                       "properties": {"pose": POSE, "color": COLOR}}}
+
+
+
 SCENE_ENTITY = {
     "title": "foxglove.SceneEntity", "type": "object",
     "properties": {
@@ -78,9 +86,11 @@ SCENE_ENTITY = {
         "metadata": {"type": "array", "items": {
             "title": "foxglove.KeyValuePair", "type": "object",
             "properties": {"key": {"type": "string"}, "value": {"type": "string"}}}},
-        "arrows": _ANY_ARRAY, "cubes": _ANY_ARRAY, "spheres": _ANY_ARRAY,
-        "cylinders": _ANY_ARRAY, "lines": {"type": "array", "items": LINE_PRIMITIVE},
-        "triangles": _ANY_ARRAY, "texts": _ANY_ARRAY, "models": _ANY_ARRAY,
+        "arrows": _primitives("Arrow"), "cubes": _primitives("Cube"),
+        "spheres": _primitives("Sphere"), "cylinders": _primitives("Cylinder"),
+        "lines": {"type": "array", "items": LINE_PRIMITIVE},
+        "triangles": _primitives("TriangleList"), "texts": _primitives("Text"),
+        "models": _primitives("Model"),
     },
 }
 SCENE_UPDATE = {

@@ -9,8 +9,11 @@ metadata: ``docs/mcap.md``):
 - ``/aero/particles`` as ``foxglove.PointCloud`` each time its producer publishes a new field
   (the engine does every ``engine.particles_every`` ticks; a tick whose cloud equals the last
   one logged writes nothing), optionally thinned by an ``every`` glob;
-- ``/aero/lifting_lines_N`` as ``foxglove.SceneUpdate`` and ``/tf`` (world -> vehicle) as
-  ``foxglove.FrameTransform`` every ``geometry_every`` ticks, in the z-up viewer frame;
+- ``/aero/lifting_lines_N`` as ``foxglove.SceneUpdate`` every ``geometry_every`` ticks when the
+  segments changed since the last one written (static geometry once; the entity's lifetime 0
+  keeps it shown), and ``/tf`` (world -> vehicle) as ``foxglove.FrameTransform`` every
+  ``geometry_every`` ticks, in the z-up viewer frame, from the vehicle pose on the bus or,
+  where no plugin publishes one, the engine's flown ``engine.state`` (``pose.py``);
 - metadata ``vortexhub.run`` (clock, case) and ``vortexhub.scenario`` (the resolved config from
   the ``run/config`` resource, also the attachment ``scenario.json``) at setup, so that a killed
   run's log has them; at finalize, from the summary the runner hands over through
@@ -44,9 +47,9 @@ from vortexhub.core.bus.status import Status
 from vortexhub.core.config.base import StrictModel
 from vortexhub.core.signals import RUN_CONFIG
 from vortexhub.plugins.mcap.foxglove import SCHEMAS
+from vortexhub.plugins.mcap.pose import PoseSource
 
 TF_TOPIC = "/tf"
-POSITION, ATTITUDE = "vehicle/position_N", "vehicle/q_NB"
 
 
 class McapLogConfig(StrictModel):
@@ -66,7 +69,8 @@ class McapLogConfig(StrictModel):
     every: dict[str, Annotated[int, Field(ge=1)]] = Field(default_factory=dict,
                                   description="glob -> log every N ticks (first match wins)")
     geometry_every: int = Field(1, ge=1, description="ticks between /tf and lifting lines")
-    transforms: bool = Field(True, description="write /tf from vehicle/position_N, q_NB")
+    transforms: bool = Field(True, description="write /tf: vehicle/position_N, q_NB, else the "
+                             "engine's flown engine.state")
     compression: Literal["zstd", "lz4", "none"] = "zstd"
     chunk_size: int = Field(64 * 1024, ge=1024, description="uncompressed chunk size [bytes]")
     flush_every: int = Field(0, ge=0, description="also close a chunk every N ticks (0: off)")
@@ -101,6 +105,7 @@ class McapLogger(Observer):
         self._w = None
         self._channels: list[_Channel] = []
         self._tf_cid: int | None = None
+        self._pose: PoseSource | None = None
         self._summary: dict | None = None
         self._last_tick: int | None = None
         self._last_t_ns = 0
@@ -108,6 +113,7 @@ class McapLogger(Observer):
         self._events: list[dict] = []
         self._ticks_seen = 0
         self._last_cloud: np.ndarray | None = None
+        self._last_lines: np.ndarray | None = None
         self._scenario_written = False
 
     def spec(self) -> PluginSpec:
@@ -135,10 +141,12 @@ class McapLogger(Observer):
             if not self._selected(sig.name, used):
                 continue
             self._add_signal_channel(sig, ctx)
-        if cfg.transforms and POSITION in ctx.signals and ATTITUDE in ctx.signals:
+        self._pose = PoseSource(ctx.signals, ctx.resources.get(RUN_CONFIG.name)
+                                if RUN_CONFIG.name in ctx.resources else None)
+        if cfg.transforms and self._pose.available:
             sid = self._w.add_schema("foxglove.FrameTransform", SCHEMAS["foxglove.FrameTransform"])
             self._tf_cid = self._w.add_channel(TF_TOPIC, sid, {
-                "layout": "frame_transform", "derived_from": f"{POSITION},{ATTITUDE}",
+                "layout": "frame_transform", "derived_from": self._pose.origin,
                 "view_frame": codec.VIEW_FRAME_DOC,
                 "child_frame": "vehicle: FLU, x_F = x_B, y_F = -y_B, z_F = -z_B",
                 "every": str(cfg.geometry_every)})
@@ -188,8 +196,9 @@ class McapLogger(Observer):
             kind = "lines"
         else:
             layout = codec.layout_of(sig.name, sig.shape, sig.frame)
-            sid = self._w.add_schema(codec.schema_name(sig.name, sig.shape, sig.frame),
-                                     codec.json_schema(sig.name, sig.shape, sig.frame))
+            sid = self._w.add_schema(
+                codec.schema_name(sig.name, sig.shape, sig.frame, sig.dtype),
+                codec.json_schema(sig.name, sig.shape, sig.frame, sig.dtype))
             meta["layout"] = layout
             if layout == "fields":
                 meta["fields"] = ",".join(codec.field_names(sig.name, sig.shape, sig.frame))
@@ -235,13 +244,16 @@ class McapLogger(Observer):
                 self._last_cloud = v
                 w.write_json(ch.cid, t, codec.point_cloud(t, v))
             elif ch.kind == "lines":
+                if self._last_lines is not None and _same(v, self._last_lines):
+                    continue  # latched: the viewer keeps the entity (lifetime 0) until it moves
+                self._last_lines = v
                 w.write_json(ch.cid, t, codec.scene_lines(t, v))
             else:
                 w.write(ch.cid, t, ch.encode(v))
-        if (self._tf_cid is not None and not repeat and k % self.config.geometry_every == 0
-                and POSITION in values and ATTITUDE in values):
-            w.write_json(self._tf_cid, t,
-                         codec.frame_transform(t, values[POSITION], values[ATTITUDE]))
+        if self._tf_cid is not None and not repeat and k % self.config.geometry_every == 0:
+            pose = self._pose.pose(values, t)
+            if pose is not None:
+                w.write_json(self._tf_cid, t, codec.frame_transform(t, *pose))
         for plugin, st in snap.health.items():
             st = int(st)
             if self._health.get(plugin, 0) != st:
@@ -263,8 +275,7 @@ class McapLogger(Observer):
         below the cost of the step that made the field).
         """
         last = self._last_cloud
-        return last is not None and (v is last or (v.shape == last.shape
-                                                   and np.array_equal(v, last)))
+        return last is not None and _same(v, last)
 
     # ------------------------------------------------------------------ end of run
     def on_summary(self, summary: Mapping[str, Any]) -> None:
@@ -303,6 +314,11 @@ class McapLogger(Observer):
                                        log_time_ns=self._last_t_ns)
         finally:
             self._w.close()
+
+
+def _same(v: np.ndarray, last: np.ndarray) -> bool:
+    """The same object, or an equal array of the same shape (stops at the first difference)."""
+    return v is last or (v.shape == last.shape and np.array_equal(v, last))
 
 
 def _version() -> str:

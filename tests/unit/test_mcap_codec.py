@@ -8,6 +8,7 @@ Tolerance 1e-12: a few double roundings of O(1) numbers.
 
 import json
 
+import jsonschema
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -36,14 +37,17 @@ def test_layouts_plot_in_foxglove(name, shape, layout, keys):
                      else "float64")
     msg = codec.make_encoder(name, shape)(value)
     assert list(msg) == keys
-    schema = codec.json_schema(name, shape)
-    assert list(schema["properties"]) == keys
+    schema = codec.json_schema(name, shape, dtype=str(value.dtype))
+    extra = [] if layout == "health" else ["valid", "nonfinite"]
+    assert list(schema["properties"]) == keys + extra
+    jsonschema.validate(msg, schema)
 
 
 @settings(max_examples=60, deadline=None)
 @given(st.lists(floats, min_size=3, max_size=3), st.lists(floats, min_size=6, max_size=6))
 def test_float_values_round_trip_exactly_through_json(v3, v6):
-    for name, shape, arr in [("a/f_B", (3,), np.array(v3)), ("a/m", (2, 3), np.array(v6)),
+    for name, shape, arr in [("a/f_B", (3,), np.array(v3)),
+                             ("a/m", (2, 3), np.array(v6).reshape(2, 3)),
                              ("a/s", (), np.array(v3[0])),
                              ("a/var", (-1, 2), np.array(v6).reshape(3, 2))]:
         enc = codec.make_encoder(name, shape)
@@ -54,12 +58,44 @@ def test_float_values_round_trip_exactly_through_json(v3, v6):
         assert np.array_equal(back, arr)
 
 
-def test_non_finite_floats_become_null_and_read_back_as_nan():
+def test_non_finite_floats_carry_a_validity_flag_and_read_back_exactly():
     enc = codec.make_encoder("a/f_B", (3,))
     msg = enc(np.array([np.nan, np.inf, 1.5]))
-    assert msg == {"x": None, "y": None, "z": 1.5}
+    assert msg == {"z": 1.5, "valid": False,
+                   "nonfinite": {"index": [0, 1], "kind": ["nan", "inf"]}}
+    jsonschema.validate(msg, codec.json_schema("a/f_B", (3,)))
     back = codec.decode("fields", json.loads(json.dumps(msg)), (3,), "float64", list("xyz"))
-    assert np.isnan(back[0]) and np.isnan(back[1]) and back[2] == 1.5
+    assert np.isnan(back[0]) and back[1] == np.inf and back[2] == 1.5
+    for name, shape, val in [("a/s", (), np.array(-np.inf)),
+                             ("a/m", (2, 2), np.array([[1.0, np.nan], [-np.inf, 2.0]])),
+                             ("a/var", (-1, 2), np.array([[np.nan, 3.0]]))]:
+        wire = json.loads(codec.make_serializer(name, shape, "float64")(val))
+        assert wire["valid"] is False
+        jsonschema.validate(wire, codec.json_schema(name, shape))
+        back = codec.decode(codec.layout_of(name, shape), wire, shape, "float64")
+        np.testing.assert_array_equal(back, val)  # NaN where NaN, the infinities signed
+
+
+def test_logs_of_the_old_form_still_read():
+    back = codec.decode("fields", {"x": None, "y": 2.0, "z": 1.5}, (3,), "float64",
+                        list("xyz"))
+    assert np.isnan(back[0]) and back[1] == 2.0
+    nested = codec.decode("values", {"values": [[1.0, None], [3.0, 4.0]]}, (2, 2), "float64")
+    assert nested.shape == (2, 2) and np.isnan(nested[0, 1])
+
+
+def test_booleans_and_integers_validate_against_their_own_schema():
+    for name, shape, dtype, val in [("a/flag", (), "bool", np.array(True)),
+                                    ("a/b_N", (3,), "bool", np.array([True, False, True])),
+                                    ("a/mask", (4,), "bool", np.zeros(4, bool)),
+                                    ("a/n", (), "int64", np.array(-3)),
+                                    ("a/ids", (-1,), "int32", np.arange(3, dtype="int32"))]:
+        schema = codec.json_schema(name, shape, dtype=dtype)
+        assert schema["title"].endswith(".boolean" if dtype == "bool" else ".integer")
+        msg = json.loads(codec.make_serializer(name, shape, dtype)(val))
+        jsonschema.validate(msg, schema)
+        assert np.array_equal(codec.decode(codec.layout_of(name, shape), msg, shape, dtype,
+                                           codec.field_names(name, shape)), val)
 
 
 def test_integer_and_bool_dtypes_keep_their_type():
