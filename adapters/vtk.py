@@ -9,8 +9,14 @@ PosixPath('out/particles_000010.vtu')
 Every writer takes a path without extension (pyevtk adds ``.vtu``) and returns the file
 written. Data arrays are by name: shape ``(n,)`` for scalars, ``(n, 3)`` for vectors (written
 as 3-component arrays). pyevtk cannot write an empty data set, so zero points or zero cells
-give a valid empty ``.vtu`` written here, with the same array names, and a time series keeps
-one file per step. Nothing here knows the bus; coordinates are written as given.
+give a valid empty ``.vtu`` written here, with the same array names (vtk reads it; meshio 5.3
+reads no mesh without cells, so the ``vtk`` plugin writes no empty particle file). Nothing
+here knows the bus; coordinates are written as given.
+
+Field data (``time`` [s], ``tick``) goes where VTK's own writers put it, in the data set
+element before its ``Piece``: pyevtk writes it inside the ``Piece``, where meshio refuses it
+(``Unknown tag 'FieldData'``), so :func:`_standard_header` moves it. A ``note`` (the frame and
+units, say) is written as an XML comment after the declaration; readers skip it.
 
 Lines and polylines go through ``pyevtk.hl.unstructuredGridToVTK`` with explicit VTK_LINE /
 VTK_POLY_LINE cells rather than pyevtk's ``linesToVTK``/``polyLinesToVTK``, which (pyevtk
@@ -20,6 +26,7 @@ VTK_POLY_LINE cells rather than pyevtk's ``linesToVTK``/``polyLinesToVTK``, whic
 from __future__ import annotations
 
 import os
+import re
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -67,7 +74,36 @@ def _prepare(path) -> str:
     return str(path)
 
 
-def _empty_vtu(path: str, point_data=None, cell_data=None) -> Path:
+def _comment(note: str | None) -> str:
+    return "" if not note else "<!-- " + note.replace("--", "- -") + " -->\n"
+
+
+_FIELD = re.compile(rb"<FieldData>.*?</FieldData>\s*", re.S)
+
+
+def _standard_header(out: Path, note: str | None) -> Path:
+    """Move pyevtk's ``FieldData`` before the ``Piece`` and add the note (header text only).
+
+    Appended-data offsets count from the start of the appended block, so moving XML in the
+    header before it leaves them valid.
+    """
+    raw = out.read_bytes()
+    cut = raw.find(b"<AppendedData")
+    head, tail = (raw, b"") if cut < 0 else (raw[:cut], raw[cut:])
+    field = _FIELD.search(head)
+    if field is not None:
+        head = head[:field.start()] + head[field.end():]
+        grid = head.index(b"<UnstructuredGrid>") + len(b"<UnstructuredGrid>")
+        head = head[:grid] + b"\n" + field.group(0).rstrip() + head[grid:]
+    if note:
+        decl = head.index(b"?>") + 2
+        head = head[:decl] + b"\n" + _comment(note).rstrip().encode() + head[decl:]
+    out.write_bytes(head + tail)
+    return out
+
+
+def _empty_vtu(path: str, point_data=None, cell_data=None, field_data=None,
+               note: str | None = None) -> Path:
     """A valid, empty unstructured grid with the given array names (ASCII XML)."""
 
     def arrays(tag, data):
@@ -75,19 +111,24 @@ def _empty_vtu(path: str, point_data=None, cell_data=None) -> Path:
             return ""
         rows = "".join(
             f'<DataArray type="Float64" Name="{k}" NumberOfComponents="'
-            f'{3 if np.ndim(v) == 2 else 1}" format="ascii"></DataArray>' for k, v in data.items())
+            f'{3 if np.ndim(v) == 2 else 1}" format="ascii"> </DataArray>' for k, v in data.items())
         return f"<{tag}>{rows}</{tag}>"
 
+    fields = "".join(
+        f'<DataArray type="Float64" Name="{k}" NumberOfTuples="{v.size}" format="ascii">'
+        f'{" ".join(map(repr, v.tolist()))}</DataArray>'
+        for k, v in (_field(field_data) or {}).items())
     text = (
-        '<?xml version="1.0"?>\n'
+        '<?xml version="1.0"?>\n' + _comment(note) +
         '<VTKFile type="UnstructuredGrid" version="1.0" byte_order="LittleEndian" '
-        'header_type="UInt64">\n<UnstructuredGrid>\n<Piece NumberOfPoints="0" '
-        'NumberOfCells="0">\n'
+        'header_type="UInt64">\n<UnstructuredGrid>\n'
+        + (f"<FieldData>{fields}</FieldData>\n" if fields else "") +
+        '<Piece NumberOfPoints="0" NumberOfCells="0">\n'
         '<Points><DataArray type="Float64" NumberOfComponents="3" format="ascii">'
-        "</DataArray></Points>\n"
-        '<Cells><DataArray type="Int64" Name="connectivity" format="ascii"></DataArray>'
-        '<DataArray type="Int64" Name="offsets" format="ascii"></DataArray>'
-        '<DataArray type="UInt8" Name="types" format="ascii"></DataArray></Cells>\n'
+        " </DataArray></Points>\n"  # a blank, not nothing: meshio reads the text
+        '<Cells><DataArray type="Int64" Name="connectivity" format="ascii"> </DataArray>'
+        '<DataArray type="Int64" Name="offsets" format="ascii"> </DataArray>'
+        '<DataArray type="UInt8" Name="types" format="ascii"> </DataArray></Cells>\n'
         f"{arrays('PointData', point_data)}{arrays('CellData', cell_data)}\n"
         "</Piece>\n</UnstructuredGrid>\n</VTKFile>\n")
     out = Path(path + ".vtu")
@@ -102,7 +143,7 @@ def _check_xyz(points, what: str) -> np.ndarray:
     return p
 
 
-def write_points(path, points, point_data=None, field_data=None) -> Path:
+def write_points(path, points, point_data=None, field_data=None, note=None) -> Path:
     """A point cloud (one vertex cell per point), ``pyevtk.hl.pointsToVTK``.
 
     Parameters
@@ -115,6 +156,8 @@ def write_points(path, points, point_data=None, field_data=None) -> Path:
         Name -> array of shape (n,) or (n, 3).
     field_data : dict, optional
         Name -> scalar attached to the whole data set (e.g. ``time``).
+    note : str, optional
+        Written as an XML comment (the frame and units of the arrays).
     """
     from pyevtk.hl import pointsToVTK
 
@@ -122,12 +165,12 @@ def write_points(path, points, point_data=None, field_data=None) -> Path:
     path = _prepare(path)
     data = _data(point_data, len(p), "point")
     if len(p) == 0:
-        return _empty_vtu(path, point_data=point_data)
-    return Path(pointsToVTK(path, _c(p[:, 0]), _c(p[:, 1]), _c(p[:, 2]), data=data,
-                            fieldData=_field(field_data)))
+        return _empty_vtu(path, point_data=point_data, field_data=field_data, note=note)
+    return _standard_header(Path(pointsToVTK(path, _c(p[:, 0]), _c(p[:, 1]), _c(p[:, 2]),
+                                             data=data, fieldData=_field(field_data))), note)
 
 
-def write_segments(path, segments, cell_data=None, field_data=None) -> Path:
+def write_segments(path, segments, cell_data=None, field_data=None, note=None) -> Path:
     """Independent line segments, one VTK_LINE cell per segment.
 
     Parameters
@@ -143,15 +186,15 @@ def write_segments(path, segments, cell_data=None, field_data=None) -> Path:
     path = _prepare(path)
     cells = _data(cell_data, len(s), "cell")
     if len(s) == 0:
-        return _empty_vtu(path, cell_data=cell_data)
+        return _empty_vtu(path, cell_data=cell_data, field_data=field_data, note=note)
     m = len(s)
     return _cells(path, s.reshape(-1, 3), np.arange(2 * m, dtype=np.int64),
                   2 * np.arange(1, m + 1, dtype=np.int64), np.full(m, VTK_LINE, np.uint8),
-                  cells, None, field_data)
+                  cells, None, field_data, note)
 
 
 def write_polylines(path, points, points_per_line, cell_data=None, point_data=None,
-                    field_data=None) -> Path:
+                    field_data=None, note=None) -> Path:
     """Polylines through consecutive points, one VTK_POLY_LINE cell per line.
 
     Parameters
@@ -169,14 +212,16 @@ def write_polylines(path, points, points_per_line, cell_data=None, point_data=No
     cells = _data(cell_data, len(ppl), "cell")
     pts = _data(point_data, len(p), "point")
     if len(ppl) == 0:
-        return _empty_vtu(path, point_data=point_data, cell_data=cell_data)
+        return _empty_vtu(path, point_data=point_data, cell_data=cell_data,
+                          field_data=field_data, note=note)
     if np.any(ppl < 2):
         raise ValueError("points_per_line: every polyline needs at least 2 points")
     return _cells(path, p, np.arange(len(p), dtype=np.int64), np.cumsum(ppl),
-                  np.full(len(ppl), VTK_POLY_LINE, np.uint8), cells, pts, field_data)
+                  np.full(len(ppl), VTK_POLY_LINE, np.uint8), cells, pts, field_data, note)
 
 
-def write_quads(path, vertices, quads, cell_data=None, point_data=None, field_data=None) -> Path:
+def write_quads(path, vertices, quads, cell_data=None, point_data=None, field_data=None,
+                note=None) -> Path:
     """Quadrilateral cells (panels), ``pyevtk.hl.unstructuredGridToVTK`` with VTK_QUAD.
 
     Parameters
@@ -196,19 +241,20 @@ def write_quads(path, vertices, quads, cell_data=None, point_data=None, field_da
     cells = _data(cell_data, len(q), "cell")
     pts = _data(point_data, len(v), "point")
     if len(q) == 0 or len(v) == 0:
-        return _empty_vtu(path, point_data=point_data, cell_data=cell_data)
+        return _empty_vtu(path, point_data=point_data, cell_data=cell_data,
+                          field_data=field_data, note=note)
     offsets = np.arange(1, len(q) + 1, dtype=np.int64) * 4
     types = np.full(len(q), VTK_QUAD, dtype=np.uint8)
     return _cells(path, v, np.ascontiguousarray(q.ravel()), offsets, types, cells, pts,
-                  field_data)
+                  field_data, note)
 
 
-def _cells(path, points, connectivity, offsets, types, cells, pts, field_data) -> Path:
+def _cells(path, points, connectivity, offsets, types, cells, pts, field_data, note) -> Path:
     from pyevtk.hl import unstructuredGridToVTK
 
-    return Path(unstructuredGridToVTK(
+    return _standard_header(Path(unstructuredGridToVTK(
         path, _c(points[:, 0]), _c(points[:, 1]), _c(points[:, 2]), connectivity, offsets,
-        types, cellData=cells, pointData=pts, fieldData=_field(field_data)))
+        types, cellData=cells, pointData=pts, fieldData=_field(field_data))), note)
 
 
 class PvdCollection:

@@ -5,8 +5,8 @@ At tick 0, every ``every`` base ticks and at the last tick it writes, into ``<ru
 published, which it does every ``engine.particles_every`` ticks):
 
 - ``particles_<tick>.vtu`` from ``aero/particles`` (rows x, y, z [m], Γx, Γy, Γz [m^3/s],
-  σ [m]): one vertex per particle with point data ``gamma`` (vector) [m^3/s],
-  ``gamma_norm`` = |Γ| [m^3/s] and ``sigma`` [m];
+  σ [m]), at ticks where the field has particles: one vertex per particle with point data
+  ``gamma`` (vector) [m^3/s], ``gamma_norm`` = |Γ| [m^3/s] and ``sigma`` [m];
 - ``lifting_lines_<tick>.vtu`` from ``aero/lifting_lines_N`` (bound-vortex segments, shape
   (m, 2, 3) [m]): one line cell per segment, with cell data from every other array signal under
   ``aero/`` whose first dimension is m at that tick (the per-element circulation and loads),
@@ -23,8 +23,12 @@ published, which it does every ``engine.particles_every`` ticks):
   time-series collections for ParaView (open one and press play), rewritten after each file so
   they are valid even if the run stops early.
 
-Coordinates are in the world frame N (North-East-Down) as on the bus; ParaView shows them as
-they are (z down).
+Coordinates are in the world frame N (North-East-Down, z down) [m] as on the bus; ParaView
+shows them as they are (z down: use the camera's -Z view up). Each file says so in an XML
+comment after its declaration, with the units of its arrays, and carries field data ``time``
+[s] and ``tick``; each ``.pvd`` entry has the time as its ``timestep`` [s]. The files are
+plain VTK XML (field data before the piece, as VTK writes it), so vtk/pyvista, ParaView and
+meshio read them.
 """
 
 from __future__ import annotations
@@ -41,6 +45,8 @@ from vortexhub.core.signals import shared
 
 PARTICLES = "aero/particles"
 LIFTING_LINES = "aero/lifting_lines_N"
+FRAME_NOTE = ("vortexhub: points [m] in frame N (North-East-Down, z down, origin at the start "
+              "point); field data time [s], tick")
 
 
 class VtkConfig(StrictModel):
@@ -103,6 +109,8 @@ class VtkWriter(Observer):
                 if len(parts) == 3 and len(cat[n].shape) == 1:
                     self.per_surface.setdefault(parts[2], []).append(n)
             self.per_surface = {q: v for q, v in self.per_surface.items() if len(v) > 1}
+        self.units = {_stem(n): cat[n].unit for n in self.cell_candidates}  # cell array units
+        self.units.update({q: cat[v[0]].unit for q, v in self.per_surface.items()})
         self.has_particles = self.config.particles and PARTICLES in cat
         self.has_lines = self.config.surfaces and LIFTING_LINES in cat
         self.panel_sets = sorted(
@@ -123,20 +131,23 @@ class VtkWriter(Observer):
 
         t = to_s(snap.t_ns)
         meta = {"time": t, "tick": float(snap.tick)}
+        units = ", ".join(f"{k} [{u}]" for k, u in self.units.items())
         self._used: set[str] = set()
         self._sizes: list[int] = []
-        if self.has_particles and PARTICLES in snap.values:
-            rows = np.asarray(snap.values[PARTICLES], dtype=float).reshape(-1, 7)
+        rows = np.asarray(snap.values.get(PARTICLES, ()), dtype=float).reshape(-1, 7)
+        if self.has_particles and len(rows):  # no file for an empty field (meshio reads none)
             gamma = rows[:, 3:6]
             f = write_points(self.folder / f"particles_{snap.tick:06d}", rows[:, :3],
                              {"gamma": gamma, "gamma_norm": np.linalg.norm(gamma, axis=1),
-                              "sigma": rows[:, 6]}, field_data=meta)
+                              "sigma": rows[:, 6]}, field_data=meta,
+                             note=f"{FRAME_NOTE}; gamma, gamma_norm [m^3/s], sigma [m]")
             self.pvd["particles"].add(f, t)
             self.written.append(f)
         if self.has_lines and LIFTING_LINES in snap.values:
             seg = np.asarray(snap.values[LIFTING_LINES], dtype=float).reshape(-1, 2, 3)
             f = write_segments(self.folder / f"lifting_lines_{snap.tick:06d}", seg,
-                               self._cell_data(snap, len(seg)), field_data=meta)
+                               self._cell_data(snap, len(seg)), field_data=meta,
+                               note=f"{FRAME_NOTE}; cell data: {units}")
             self.pvd["lifting_lines"].add(f, t)
             self.written.append(f)
         for name in self.panel_sets:
@@ -146,7 +157,7 @@ class VtkWriter(Observer):
             m = len(quads)
             f = write_quads(self.folder / f"{_stem(name)}_{snap.tick:06d}", quads.reshape(-1, 3),
                             np.arange(4 * m).reshape(m, 4), self._cell_data(snap, m),
-                            field_data=meta)
+                            field_data=meta, note=f"{FRAME_NOTE}; cell data: {units}")
             self.pvd[_stem(name)].add(f, t)
             self.written.append(f)
         if self.config.cell_data is not None and self._sizes:

@@ -34,7 +34,9 @@ def read_vtu(path):
     blob = tail[tail.index(b"_") + 1:] if sep else b""
     piece = root.find("UnstructuredGrid/Piece")
     out = {"n_points": int(piece.get("NumberOfPoints")), "n_cells": int(piece.get("NumberOfCells"))}
-    for section in piece:
+    grid = root.find("UnstructuredGrid")
+    assert piece.find("FieldData") is None  # VTK's place for it: the grid, before the piece
+    for section in [*grid.findall("FieldData"), *piece]:
         for arr in section.findall("DataArray"):
             dtype = np.dtype(_TYPES[arr.get("type")])
             ncomp = int(arr.get("NumberOfComponents", "1"))
@@ -166,7 +168,8 @@ def test_vtk_observer_writes_series(tmp_path):
     names = sorted(p.name for p in folder.glob("*.vtu"))
     ticks = [0, 4, 8, 10]  # every 4 ticks and the last one
     assert names == sorted([f"{stem}_{k:06d}.vtu" for k in ticks
-                            for stem in ("particles", "lifting_lines", "wing_panels_N")])
+                            for stem in ("particles", "lifting_lines", "wing_panels_N")
+                            if (stem, k) != ("particles", 0)])  # no file for an empty field
     d = read_vtu(folder / "wing_panels_N_000008.vtu")
     assert (d["n_points"], d["n_cells"]) == (12, 3)
     np.testing.assert_array_equal(d["Points/points"], (PANELS + [8, 0, 0]).reshape(-1, 3))
@@ -179,7 +182,7 @@ def test_vtk_observer_writes_series(tmp_path):
     np.testing.assert_array_equal(d["PointData/sigma"], np.full(8, 0.1))
     np.testing.assert_array_equal(d["PointData/gamma"], np.tile([0.0, 3.0, 4.0], (8, 1)))
     np.testing.assert_array_equal(d["FieldData/time"], [0.08])
-    assert read_vtu(folder / "particles_000000.vtu")["n_points"] == 0
+    assert not (folder / "particles_000000.vtu").exists()  # the empty field of tick 0
     d = read_vtu(folder / "lifting_lines_000004.vtu")
     assert d["n_cells"] == 2
     np.testing.assert_array_equal(d["CellData/gamma_bound"], [4.0, 8.0])
@@ -187,7 +190,7 @@ def test_vtk_observer_writes_series(tmp_path):
     assert "CellData/wing_cl_span" not in d
     np.testing.assert_array_equal(d["CellData/gamma_span"], [4.0, -4.0])
     sets = ET.parse(folder / "particles.pvd").getroot().findall("Collection/DataSet")
-    assert [float(s.get("timestep")) for s in sets] == pytest.approx([0.0, 0.04, 0.08, 0.1])
+    assert [float(s.get("timestep")) for s in sets] == pytest.approx([0.04, 0.08, 0.1])
     assert re.fullmatch(r"particles_\d{6}\.vtu", sets[-1].get("file"))
 
 
@@ -218,3 +221,25 @@ def test_vtk_cell_data_of_no_matching_length_is_named(tmp_path):
     report = Bus([FakeEngine("aero"), vtk], to_ns(0.01), 2, run_dir=tmp_path).run()
     assert ("cell_data {'aero/wing/cl_span': (5,)}: no lifting-line or panel set of that length "
             "(cells: [2, 3])") in str(report.to_dict())
+
+
+def test_meshio_reads_every_vtk_file_a_short_swept_wing_run_writes(tmp_path):
+    """meshio (an independent reader) opens every file, with the time in field data and .pvd."""
+    meshio = pytest.importorskip("meshio")
+    import vortexhub
+
+    run = tmp_path / "run"
+    assert vortexhub.run("swept_wing", ["run.steps=4"], out=run).exit_code == 0
+    files = sorted((run / "vtk").glob("*.vtu"))
+    assert "lifting_lines" in {f.name.rsplit("_", 1)[0] for f in files}
+    for f in files:
+        mesh = meshio.read(f)
+        tick = int(f.stem.rsplit("_", 1)[1])
+        assert mesh.field_data["tick"].ravel()[0] == tick
+        assert mesh.field_data["time"].ravel()[0] == pytest.approx(tick * 0.0025)
+        assert "frame N (North-East-Down, z down" in f.read_bytes()[:400].decode(errors="ignore")
+    for pvd in (run / "vtk").glob("*.pvd"):
+        steps = ET.parse(pvd).getroot().findall("Collection/DataSet")
+        times = [float(d.get("timestep")) for d in steps]
+        assert times == pytest.approx([float(meshio.read(pvd.parent / d.get("file"))
+                                             .field_data["time"].ravel()[0]) for d in steps])
