@@ -34,12 +34,13 @@ from pydantic import Field, ValidationInfo, field_validator, model_validator
 from vortexhub.core.config.base import StrictModel
 from vortexhub.core.config.mass import MassProperties
 from vortexhub.core.geometry.airfoil import Polar, load_polar_csv, neuralfoil_polar
+from vortexhub.core.geometry.sections import EllipticGeometry, SectionedGeometry, Station
 from vortexhub.core.geometry.wing import WingGeometry, mesh_wing
 from vortexhub.core.kinematics.systems import TiltingSystem
 from vortexhub.core.kinematics.vehicle import Reference, Surface, Vehicle, check_tilting
 
-__all__ = ["AirfoilConfig", "ReferenceConfig", "SurfaceConfig", "TiltConfig", "VehicleConfig",
-           "build_vehicle", "resolve_data_path"]
+__all__ = ["AirfoilConfig", "PlanformConfig", "ReferenceConfig", "StationConfig", "SurfaceConfig",
+           "TiltConfig", "VehicleConfig", "build_vehicle", "resolve_data_path"]
 
 Vec3 = tuple[float, float, float]
 
@@ -115,20 +116,92 @@ class AirfoilConfig(StrictModel):
         return neuralfoil_polar(self.neuralfoil, self.reynolds)
 
 
-class SurfaceConfig(StrictModel):
-    """One trapezoidal lifting surface (see :class:`vortexhub.core.geometry.wing.WingGeometry`).
+_TRAPEZOID_KEYS = ("chord", "taper", "sweep_deg", "sweep_ref", "dihedral_deg", "twist_root_deg",
+                   "twist_tip_deg")
 
-    Lengths [m], angles [deg]; ``position_B`` is the root leading edge in the body frame.
+
+class StationConfig(StrictModel):
+    """One spanwise station of a ``sections:`` list (root first, tip last).
+
+    Parameters
+    ----------
+    y : float, optional
+        Spanwise distance from the root [m]; give ``y`` or ``eta`` (the same on every station).
+    eta : float, optional
+        The same as a fraction of the semispan, 0 (root) ... 1 (tip) [1]; needs the surface's
+        ``span``.
+    chord : float
+        [m], finite and > 0.
+    twist_deg : float
+        Nose up about the quarter chord [deg].
+    le_x : float
+        Leading edge aft of the surface's ``position_B`` [m] (growing outboard: sweep back).
+    z_up : float
+        Height of the leading edge above ``position_B`` [m] (growing outboard: dihedral).
+    airfoil : AirfoilConfig, optional
+        The section polar; the same on every station (the engine takes one polar per surface)
+        or on none.
     """
 
-    span: float = Field(gt=0)
-    chord: float = Field(gt=0, description="root chord [m]")
+    y: float | None = Field(default=None, ge=0, allow_inf_nan=False)
+    eta: float | None = Field(default=None, ge=0, le=1)
+    chord: float = Field(gt=0, allow_inf_nan=False)
+    twist_deg: float = Field(default=0.0, allow_inf_nan=False)
+    le_x: float = Field(default=0.0, allow_inf_nan=False)
+    z_up: float = Field(default=0.0, allow_inf_nan=False)
+    airfoil: AirfoilConfig | None = None
+
+    @model_validator(mode="after")
+    def _one_position(self):
+        if (self.y is None) == (self.eta is None):
+            raise ValueError("give exactly one of 'y' [m from the root] and 'eta' "
+                             "[fraction of the semispan]")
+        return self
+
+
+class PlanformConfig(StrictModel):
+    """A named analytic planform (``planform:`` of a surface).
+
+    Parameters
+    ----------
+    type : {'elliptic'}
+        ``elliptic``: ``c(y) = root_chord sqrt(1 - (2y/span)^2)``, straight unswept quarter
+        chord, no twist; the spanwise spacing defaults to ``cosine`` for it.
+    span : float
+        Tip to tip (symmetric) or root to tip [m].
+    root_chord : float
+        [m]
+    """
+
+    type: Literal["elliptic"]
+    span: float = Field(gt=0, allow_inf_nan=False)
+    root_chord: float = Field(gt=0, allow_inf_nan=False)
+
+
+class SurfaceConfig(StrictModel):
+    """One lifting surface: a trapezoid (``span``, ``chord``, ``taper``, ``sweep_deg`` ...), a
+    list of spanwise stations (``sections``) or a named planform (``planform``); see
+    :class:`vortexhub.core.geometry.wing.WingGeometry` and
+    :mod:`vortexhub.core.geometry.sections`.
+
+    Lengths [m], angles [deg]; ``position_B`` is the root leading edge in the body frame. The
+    three ways exclude each other: with ``sections`` or ``planform`` no trapezoid key
+    (``chord``, ``taper``, ``sweep_deg``, ``sweep_ref``, ``dihedral_deg``, ``twist_*``) may be
+    given, and ``span`` only with stations placed by ``eta``.
+    """
+
+    span: float | None = Field(default=None, gt=0, allow_inf_nan=False)
+    chord: float | None = Field(default=None, gt=0, allow_inf_nan=False,
+                                description="root chord [m]")
     taper: float = Field(default=1.0, gt=0)
     sweep_deg: float = Field(default=0.0, gt=-80, lt=80)
     sweep_ref: Literal["leading_edge", "quarter_chord"] = "leading_edge"
     dihedral_deg: float = Field(default=0.0, gt=-90, lt=90)
     twist_root_deg: float = 0.0
     twist_tip_deg: float = 0.0
+    sections: list[StationConfig] | None = Field(default=None, min_length=2)
+    interpolation: Literal["linear", "spline"] = "linear"
+    planform: PlanformConfig | None = None
     symmetric: bool = True
     n_span: int = Field(default=40, ge=1)
     spacing: Literal["uniform", "cosine", "geometric"] = "uniform"
@@ -149,8 +222,99 @@ class SurfaceConfig(StrictModel):
             raise ValueError(f"a symmetric surface needs an even n_span, got {v}")
         return v
 
-    def geometry(self, name: str) -> WingGeometry:
-        """The :class:`WingGeometry` of this surface."""
+    @field_validator("sections")
+    @classmethod
+    def _stations(cls, v: list[StationConfig] | None) -> list[StationConfig] | None:
+        if v is None:
+            return v
+        by = {"y" if s.y is not None else "eta" for s in v}
+        if len(by) > 1:
+            raise ValueError("place every station by 'y' [m] or every station by 'eta', "
+                             "not both")
+        pos = [s.y if s.y is not None else s.eta for s in v]
+        key = by.pop()
+        if pos[0] != 0.0:
+            raise ValueError(f"station 0 must be the root ({key} = 0), got {key} = {pos[0]:g}")
+        for i in range(1, len(pos)):
+            if pos[i] <= pos[i - 1]:
+                raise ValueError(f"stations must run root to tip with {key} increasing: "
+                                 f"station {i} ({key} = {pos[i]:g}) is not outboard of "
+                                 f"station {i - 1} ({key} = {pos[i - 1]:g})")
+        if key == "eta" and pos[-1] != 1.0:
+            raise ValueError(f"the last station is the tip (eta = 1), got eta = {pos[-1]:g}")
+        foils = [s.airfoil for s in v]
+        if any(f is not None for f in foils) and len({repr(f) for f in foils}) > 1:
+            raise ValueError("the stations name different airfoils (or some none): the "
+                             "engine takes one polar per surface, so give the same airfoil "
+                             "on every station, or one surface-level 'airfoil'")
+        return v
+
+    @model_validator(mode="after")
+    def _one_planform(self):
+        given = self.model_fields_set
+        trap = [k for k in _TRAPEZOID_KEYS if k in given]
+        if self.sections is not None and self.planform is not None:
+            raise ValueError("give 'sections' or 'planform', not both")
+        other = "sections" if self.sections is not None else \
+            "planform" if self.planform is not None else None
+        if other is None:
+            missing = [k for k in ("span", "chord") if getattr(self, k) is None]
+            if missing:
+                raise ValueError(f"missing {' and '.join(repr(k) for k in missing)}: a "
+                                 f"surface is a trapezoid ('span', 'chord', 'taper', ...), "
+                                 f"a list of stations ('sections') or a named 'planform'")
+            if "interpolation" in given:
+                raise ValueError("'interpolation' applies to 'sections' only")
+            return self
+        if trap:
+            raise ValueError(f"{other!r} and the trapezoid keys exclude each other: remove "
+                             f"{', '.join(repr(k) for k in trap)}")
+        if other == "planform":
+            if "span" in given:
+                raise ValueError("with 'planform' the span is 'planform.span': remove 'span'")
+            if "interpolation" in given:
+                raise ValueError("'interpolation' applies to 'sections' only")
+            if "spacing" not in given:
+                self.spacing = "cosine"
+        else:
+            by_eta = self.sections[0].eta is not None
+            if by_eta and self.span is None:
+                raise ValueError("stations placed by 'eta' need the surface's 'span'")
+            if not by_eta and "span" in given:
+                raise ValueError("with stations placed by 'y' the span follows from the last "
+                                 "station: remove 'span' (or place the stations by 'eta')")
+            if self.airfoil is not None and self.sections[0].airfoil is not None:
+                raise ValueError("give the airfoil on the stations or the surface, not both")
+        try:
+            self.geometry("surface").validate()
+        except ValueError as exc:
+            raise ValueError(str(exc).replace("surface 'surface': ", "")) from None
+        return self
+
+    @property
+    def section_airfoil(self) -> AirfoilConfig | None:
+        """The surface's polar source: ``airfoil``, or the stations' common one."""
+        if self.airfoil is None and self.sections is not None:
+            return self.sections[0].airfoil
+        return self.airfoil
+
+    def geometry(self, name: str):
+        """The planform of this surface: a :class:`WingGeometry`, a
+        :class:`~vortexhub.core.geometry.sections.SectionedGeometry` or an
+        :class:`~vortexhub.core.geometry.sections.EllipticGeometry`."""
+        common = dict(symmetric=self.symmetric, n_span=self.n_span, spacing=self.spacing,
+                      expansion_ratio=self.expansion_ratio, n_chord=self.n_chord,
+                      position_B=self.position_B, orientation_deg=self.orientation_deg)
+        if self.planform is not None:
+            return EllipticGeometry(name=name, span_m=self.planform.span,
+                                    root_chord=self.planform.root_chord, **common)
+        if self.sections is not None:
+            half = (0.5 * self.span if self.symmetric else self.span) if self.span else 1.0
+            st = tuple(Station(y=s.y if s.y is not None else s.eta * half, chord=s.chord,
+                               twist_deg=s.twist_deg, le_x=s.le_x, z_up=s.z_up)
+                       for s in self.sections)
+            return SectionedGeometry(name=name, stations=st, interpolation=self.interpolation,
+                                     **common)
         return WingGeometry(
             name=name, span=self.span, root_chord=self.chord, taper=self.taper,
             sweep_deg=self.sweep_deg, sweep_ref=self.sweep_ref, dihedral_deg=self.dihedral_deg,
@@ -219,7 +383,8 @@ def build_vehicle(cfg: VehicleConfig) -> Vehicle:
     surfaces = []
     for name, sc in cfg.surfaces.items():
         mesh = mesh_wing(sc.geometry(name), chord_spacing=sc.chord_spacing)
-        polar = sc.airfoil.load() if sc.airfoil is not None else None
+        foil = sc.section_airfoil
+        polar = foil.load() if foil is not None else None
         surfaces.append(Surface(mesh=mesh, polar=polar, shed_wake=sc.shed_wake))
     tilting = [TiltingSystem(name=n, surfaces=tuple(t.surfaces), hinge_point_B=t.hinge_point_B,
                              hinge_axis_B=t.hinge_axis_B,
@@ -227,7 +392,7 @@ def build_vehicle(cfg: VehicleConfig) -> Vehicle:
                for n, t in cfg.tilting.items()]
     first = surfaces[0].mesh
     r = cfg.reference
-    first_cfg = next(iter(cfg.surfaces.values()))
+    name0, first_cfg = next(iter(cfg.surfaces.items()))
     ref = Reference(area=r.area or first.area, chord=r.chord or first.mac,
-                    span=r.span or first_cfg.span, point_B=r.point_B)
+                    span=r.span or first_cfg.geometry(name0).span, point_B=r.point_B)
     return Vehicle(surfaces=surfaces, tilting=tilting, reference=ref)

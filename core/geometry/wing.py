@@ -23,11 +23,39 @@ import numpy as np
 from vortexhub.core.geometry.spacing import spacing_nodes
 from vortexhub.core.kinematics.frames import dcm_from_euler
 
-__all__ = ["WingGeometry", "WingMesh", "mesh_wing"]
+__all__ = ["Discretisation", "WingGeometry", "WingMesh", "mesh_wing"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class Discretisation:
+    """Spanwise and chordwise elements and placement, shared by every planform (keyword-only
+    fields; meanings as in :class:`WingGeometry`)."""
+
+    symmetric: bool = True
+    n_span: int = 40
+    spacing: str = "uniform"
+    expansion_ratio: float = 1.0
+    n_chord: int = 1
+    position_B: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    orientation_deg: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def check_counts(self, name: str) -> None:
+        """Raise ``ValueError`` for an odd ``n_span`` of a symmetric surface or no elements."""
+        if self.symmetric and self.n_span % 2:
+            raise ValueError(f"surface {name!r}: a symmetric surface needs an even n_span, "
+                             f"got {self.n_span}")
+        if self.n_span < 1 or self.n_chord < 1:
+            raise ValueError(f"surface {name!r}: n_span and n_chord must be >= 1")
+
+    def spaced_nodes(self) -> np.ndarray:
+        """Root-to-tip node positions [m] of one half by ``spacing`` (needs ``semispan``)."""
+        n_half = self.n_span // 2 if self.symmetric else self.n_span
+        s = spacing_nodes(self.spacing, n_half, self.expansion_ratio)
+        return s * self.semispan
 
 
 @dataclass(frozen=True)
-class WingGeometry:
+class WingGeometry(Discretisation):
     """Planform, discretisation and placement of one lifting surface.
 
     Parameters
@@ -73,13 +101,6 @@ class WingGeometry:
     dihedral_deg: float = 0.0
     twist_root_deg: float = 0.0
     twist_tip_deg: float = 0.0
-    symmetric: bool = True
-    n_span: int = 40
-    spacing: str = "uniform"
-    expansion_ratio: float = 1.0
-    n_chord: int = 1
-    position_B: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    orientation_deg: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     @property
     def semispan(self) -> float:
@@ -121,11 +142,20 @@ class WingGeometry:
         if self.sweep_ref not in ("leading_edge", "quarter_chord"):
             raise ValueError(f"surface {self.name!r}: sweep_ref must be 'leading_edge' or "
                              f"'quarter_chord', got {self.sweep_ref!r}")
-        if self.symmetric and self.n_span % 2:
-            raise ValueError(f"surface {self.name!r}: a symmetric surface needs an even n_span, "
-                             f"got {self.n_span}")
-        if self.n_span < 1 or self.n_chord < 1:
-            raise ValueError(f"surface {self.name!r}: n_span and n_chord must be >= 1")
+        self.check_counts(self.name)
+
+    def half_nodes(self) -> np.ndarray:
+        """Root-to-tip spanwise node positions [m] of one half."""
+        return self.spaced_nodes()
+
+    def laws(self, y_abs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Chord [m], twist [rad], quarter-chord x and z [m] (surface frame) at ``|y|`` [m]."""
+        a = y_abs / self.semispan  # 0 at root, 1 at tip
+        chord = self.root_chord * (1.0 + (self.taper - 1.0) * a)
+        twist = np.radians(self.twist_root_deg + (self.twist_tip_deg - self.twist_root_deg) * a)
+        x_qc = -0.25 * self.root_chord - y_abs * self.tan_sweep_quarter()
+        z_qc = -y_abs * np.tan(np.radians(self.dihedral_deg))
+        return chord, twist, x_qc, z_qc
 
 
 @dataclass
@@ -175,19 +205,15 @@ class WingMesh:
         return 0.5 * (self.eta_nodes[1:] + self.eta_nodes[:-1])
 
 
-def _half_stations(geom: WingGeometry) -> np.ndarray:
-    """Root-to-tip spanwise stations [m] of one half."""
-    n_half = geom.n_span // 2 if geom.symmetric else geom.n_span
-    s = spacing_nodes(geom.spacing, n_half, geom.expansion_ratio)
-    return s * geom.semispan
-
-
-def mesh_wing(geom: WingGeometry, chord_spacing: str = "uniform") -> WingMesh:
-    """Mesh a :class:`WingGeometry` into a :class:`WingMesh` (body-frame nodes).
+def mesh_wing(geom, chord_spacing: str = "uniform") -> WingMesh:
+    """Mesh a planform into a :class:`WingMesh` (body-frame nodes).
 
     Parameters
     ----------
-    geom : WingGeometry
+    geom : WingGeometry, SectionedGeometry or EllipticGeometry
+        Any planform with ``validate()``, ``half_nodes()``, ``laws(|y|)``, ``semispan``,
+        ``area``, ``mean_aerodynamic_chord``, ``symmetric``, ``n_chord``, ``position_B`` and
+        ``orientation_deg`` (:mod:`vortexhub.core.geometry.sections` has the other two).
     chord_spacing : str
         ``uniform`` or ``cosine`` chordwise node distribution.
 
@@ -196,13 +222,9 @@ def mesh_wing(geom: WingGeometry, chord_spacing: str = "uniform") -> WingMesh:
     WingMesh
     """
     geom.validate()
-    half = _half_stations(geom)
+    half = geom.half_nodes()
     eta = np.concatenate([-half[::-1], half[1:]]) if geom.symmetric else half
-    a = np.abs(eta) / geom.semispan  # 0 at root, 1 at tip
-    chord = geom.root_chord * (1.0 + (geom.taper - 1.0) * a)
-    twist = np.radians(geom.twist_root_deg + (geom.twist_tip_deg - geom.twist_root_deg) * a)
-    x_qc = -0.25 * geom.root_chord - np.abs(eta) * geom.tan_sweep_quarter()
-    z_qc = -np.abs(eta) * np.tan(np.radians(geom.dihedral_deg))
+    chord, twist, x_qc, z_qc = geom.laws(np.abs(eta))
     if chord_spacing == "uniform":
         xi = np.linspace(0.0, 1.0, geom.n_chord + 1)
     elif chord_spacing == "cosine":
