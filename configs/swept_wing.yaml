@@ -26,8 +26,8 @@ plugins:
   monitor:
     use: monitors
     config:
-      reference:                     # Weber & Brebner Table 3 -> figure wing/cl_span_rms
+      reference:    # Weber & Brebner Table 3 at the case's alpha -> figure wing/cl_span_rms
         - {surface: wing, quantity: cl_span, file: data/weber_table3_sectional_cl.csv,
-           x_column: y_over_semispan_2y_b, y_column: cl, where: {alpha_deg: 4.2},
+           x_column: y_over_semispan_2y_b, y_column: cl, alpha_column: alpha_deg,
            label: "Weber & Brebner (1958), Table 3"}
   vtk: {use: vtk, config: {every: 10}}   # particles and lifting lines for ParaView

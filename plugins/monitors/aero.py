@@ -28,69 +28,19 @@ from collections import deque
 from pathlib import Path
 
 import numpy as np
-from pydantic import Field, ValidationInfo, field_validator
+from pydantic import Field
 
 from vortexhub.core.bus import Observer, PluginSpec, Role, SetupContext, Signal, Snapshot
 from vortexhub.core.bus.time import to_s
 from vortexhub.core.config.base import StrictModel
-from vortexhub.core.signals import shared
+from vortexhub.core.signals import RUN_CONFIG, shared
+from vortexhub.plugins.monitors.reference import SpanwiseReference, config_alpha_deg
 
 SPAN_COORDINATES = ("eta_span", "y_span", "span_y", "eta", "y", "s_span", "r_span")
 _VECTORS = ("aero/force_B", "aero/moment_B")
 _SURFACE_ARRAY = re.compile(r"^aero/([^/]+)/([^/]+)$")
-
-
-class SpanwiseReference(StrictModel):
-    """Measured sectional data to compare a surface's spanwise distribution with.
-
-    Parameters
-    ----------
-    surface : str
-        Surface name (``aero/<surface>/...``).
-    quantity : str
-        Sectional array compared (``cl_span``).
-    file : str
-        CSV file with a header row; relative to the scenario, the working directory or the
-        packaged configs.
-    x_column, y_column : str
-        Columns of the spanwise coordinate (same meaning as the monitor's span coordinate,
-        e.g. 2y/b) and of the measured quantity.
-    where : dict
-        Rows kept: column -> value (e.g. ``{alpha_deg: 4.2}``).
-    label : str
-        Legend label of the measured points.
-    """
-
-    surface: str
-    quantity: str = "cl_span"
-    file: str
-    x_column: str
-    y_column: str
-    where: dict[str, float] = Field(default_factory=dict)
-    label: str = "experiment"
-
-    @field_validator("file")
-    @classmethod
-    def _resolve(cls, v: str, info: ValidationInfo) -> str:
-        from vortexhub.core.config.vehicle import resolve_data_path
-
-        base = (info.context or {}).get("base_dir") if info.context else None
-        return str(resolve_data_path(v, base))
-
-    def points(self) -> tuple[np.ndarray, np.ndarray]:
-        """The measured (x, y) rows selected by ``where`` (blank cells dropped)."""
-        tab = np.genfromtxt(self.file, delimiter=",", names=True)
-        names = tab.dtype.names or ()
-        missing = [c for c in (self.x_column, self.y_column, *self.where) if c not in names]
-        if missing:
-            raise ValueError(f"{self.file}: no column {', '.join(missing)} "
-                             f"(columns: {', '.join(names)})")
-        keep = np.isfinite(tab[self.x_column]) & np.isfinite(tab[self.y_column])
-        for col, val in self.where.items():
-            keep &= np.abs(tab[col] - val) < 1e-9 * max(1.0, abs(val))
-        if not keep.any():
-            raise ValueError(f"{self.file}: no rows with {self.where}")
-        return tab[self.x_column][keep], tab[self.y_column][keep]
+_ALPHA = "fdm/alpha"
+_STATE = ("vehicle/v_N", "vehicle/q_NB")
 
 
 class Spectrum(StrictModel):
@@ -148,8 +98,10 @@ class AeroMonitor(Observer):
 
     def spec(self) -> PluginSpec:
         inputs = [shared("aero/CL", optional=True), shared("aero/CD", optional=True)]
+        needs_alpha = any(r.alpha_column for r in self.config.reference)
         return PluginSpec(inputs=inputs, role=Role.OBSERVER, observe_all=True,
-                          doc=self.doc_line())
+                          doc=self.doc_line(),
+                          requires=[RUN_CONFIG.with_optional(True)] if needs_alpha else [])
 
     # --------------------------------------------------------------------------- discovery
 
@@ -174,6 +126,21 @@ class AeroMonitor(Observer):
         self._latest: dict[str, np.ndarray] = {}
         self._section_hist: dict[str, deque] = {
             sig: deque(maxlen=window) for q in self.sections.values() for sig in q.values()}
+        self._alpha: list[float] = []  # fdm/alpha [rad] where a plugin publishes it
+        self._config_alpha_deg = config_alpha_deg(ctx.resources.get(RUN_CONFIG.name)) \
+            if RUN_CONFIG.name in ctx.resources else None
+        for ref in self.config.reference:
+            if ref.alpha_column is None:
+                continue
+            if _ALPHA in cat:
+                ref.alphas()  # the file and its columns; the angle is matched at the end
+            elif any(n in cat for n in _STATE):
+                raise ValueError(
+                    f"reference {ref.file}: 'alpha_column' matches the case's angle of attack, "
+                    f"but a plugin publishes the vehicle state and nothing publishes {_ALPHA}; "
+                    f"give a fixed 'where: {{{ref.alpha_column}: ...}}'")
+            else:
+                ref.points(self._config_alpha_deg)  # refused now if it cannot be matched
 
     def _coordinate(self, quantities: dict[str, str]) -> str | None:
         if self.config.span_coordinate is not None:
@@ -194,6 +161,8 @@ class AeroMonitor(Observer):
             if v in vals:
                 row[j:j + 3] = np.asarray(vals[v], dtype=float)
             j += 3
+        if _ALPHA in vals:
+            self._alpha.append(float(vals[_ALPHA]))
         self._t.append(to_s(snap.t_ns))
         self._ticks.append(int(snap.tick))
         self._rows.append(row)
@@ -270,9 +239,25 @@ class AeroMonitor(Observer):
         power = np.abs(np.fft.rfft(y, n))
         return float(freq[1:][np.argmax(power[1:])])
 
+    def case_alpha_deg(self) -> float | None:
+        """The case's angle of attack [deg]: the mean of ``fdm/alpha`` over the figures' window
+        where a plugin publishes it, else that of the engine's constant state
+        (``engine.state``, ``engine.freestream_N`` in the ``run/config`` resource):
+        ``atan2(V_z, V_x)`` of ``V_B = C_BN (v_N - u_inf)``; None where neither is known."""
+        if self._alpha:
+            a = np.asarray(self._alpha)
+            return float(np.degrees(np.mean(a[-self._window(a.size):])))
+        return self._config_alpha_deg
+
+    def reference_points(self, ref: SpanwiseReference) -> tuple[np.ndarray, np.ndarray]:
+        """The measured points of ``ref``, matched to :meth:`case_alpha_deg` where it has an
+        ``alpha_column``."""
+        return ref.points(self.case_alpha_deg() if ref.alpha_column else None)
+
     def reference_rms(self, ref: SpanwiseReference) -> float | None:
         """RMS of (computed - measured) at the measured stations, last step; None if the
-        surface or its span coordinate is not on the bus."""
+        surface or its span coordinate is not on the bus, or (logged as an error) if the
+        measured angle of attack matches no reference row."""
         last = self.spanwise(ref.surface)["last"]
         coord = self.span_coord.get(ref.surface)
         if coord is None or coord not in last or ref.quantity not in last:
@@ -280,7 +265,11 @@ class AeroMonitor(Observer):
         x, y = last[coord], last[ref.quantity]
         half = x > 0
         order = np.argsort(x[half])
-        x_ref, y_ref = ref.points()
+        try:
+            x_ref, y_ref = self.reference_points(ref)
+        except ValueError as exc:  # only a measured angle can fail here (setup checked the rest)
+            self.ctx.log.error(f"aero monitor: {exc}")
+            return None
         calc = np.interp(x_ref, x[half][order], y[half][order])
         return float(np.sqrt(np.mean((calc - y_ref) ** 2)))
 
@@ -381,7 +370,10 @@ class AeroMonitor(Observer):
                         label=f"mean, last {100 * self.config.last_fraction:g} %")
             for ref in self.config.reference:
                 if ref.surface == surface and ref.quantity == q:
-                    ax.plot(*ref.points(), "ko", ms=4, label=ref.label)
+                    try:
+                        ax.plot(*self.reference_points(ref), "ko", ms=4, label=ref.label)
+                    except ValueError:
+                        pass  # logged by reference_rms
             ax.set_ylabel(q)
             ax.grid(True, alpha=0.3)
             ax.legend(fontsize=8)
@@ -421,4 +413,4 @@ def _numeric(s: Signal) -> bool:
     return np.dtype(s.dtype).kind in "fiu"
 
 
-__all__ = ["AeroMonitor", "AeroMonitorConfig", "SPAN_COORDINATES"]
+__all__ = ["AeroMonitor", "AeroMonitorConfig", "SPAN_COORDINATES", "SpanwiseReference"]
