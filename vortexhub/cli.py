@@ -30,6 +30,8 @@ app = typer.Typer(
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_show_locals=False,
+    context_settings={"help_option_names": ["-h", "--help"]},  # every command inherits it
+    rich_markup_mode=None,  # help texts verbatim: "[s]" is a unit, not rich markup
 )
 console = Console()
 err_console = Console(stderr=True)

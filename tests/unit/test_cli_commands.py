@@ -10,6 +10,7 @@ from textwrap import dedent
 
 import numpy as np
 import pytest
+import typer
 from pydantic import BaseModel, ConfigDict, Field
 from typer.testing import CliRunner
 
@@ -263,3 +264,20 @@ def test_replay_delegates(tmp_path, monkeypatch):
                             "out": tmp_path / "x"})]
     bad = runner.invoke(app, ["replay", str(log), "--vtk", "soon"])
     assert bad.exit_code == 2 and "--vtk: expected times in seconds" in bad.stderr
+
+
+def test_dash_h_is_help_on_every_command():
+    top = runner.invoke(app, ["-h"])
+    assert top.exit_code == 0 and "Usage: vortexhub" in top.output
+    names = [c.name for c in typer.main.get_command(app).commands.values()]
+    assert {"run", "check", "replay"} <= set(names)
+    for name in names:
+        short, long = runner.invoke(app, [name, "-h"]), runner.invoke(app, [name, "--help"])
+        assert short.exit_code == 0, (name, short.output)
+        assert short.output == long.output and f"vortexhub {name}" in short.output
+
+
+def test_help_texts_are_printed_verbatim():
+    out = runner.invoke(app, ["replay", "-h"], env={"COLUMNS": "200"}).output
+    assert "Start of the time slice [s]." in out and "End of the time slice [s]." in out
+    assert "Times [s] at which" in out
