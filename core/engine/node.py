@@ -147,6 +147,10 @@ class AeroEngine(Plugin):
                          self.config.reference_speed)
         self._figures = vehicle_figures(self.vehicle, state, res.lattice, res.gamma, res.loads,
                                         axes)
+        airspeed = float(np.linalg.norm(state.v_N - np.asarray(self.config.freestream_N)))
+        self._figures.update({"aero/position_N": state.position_N, "aero/q_NB": state.q_NB,
+                              "aero/airspeed": airspeed, "aero/alpha": axes.alpha,
+                              "aero/beta": axes.beta})
         self._axes, self._state_k = axes, state
         self._solved_tick = self._tick
 

@@ -8,9 +8,11 @@ from vortexhub.core.bus import Signal
 from vortexhub.core.kinematics.vehicle import Vehicle, VehicleState
 from vortexhub.core.signals import shared, surface_signal, tilt_signal
 
-__all__ = ["STATE_INPUTS", "surface_inputs", "surface_outputs"]
+__all__ = ["FLOWN", "STATE_INPUTS", "surface_inputs", "surface_outputs"]
 
 STATE_INPUTS = ("vehicle/position_N", "vehicle/q_NB", "vehicle/v_N", "vehicle/omega_B")
+#: What the engine flew at t_k, published for viewers and monitors (whoever drives the vehicle).
+FLOWN = ("aero/position_N", "aero/q_NB", "aero/airspeed", "aero/alpha", "aero/beta")
 
 
 def surface_inputs(vehicle: Vehicle, default: VehicleState) -> list[Signal]:
@@ -31,7 +33,7 @@ def surface_inputs(vehicle: Vehicle, default: VehicleState) -> list[Signal]:
 def surface_outputs(vehicle: Vehicle) -> list[Signal]:
     """Loads, coefficients, sectional arrays and lifting lines of every surface."""
     out = [shared(n) for n in ("aero/force_B", "aero/moment_B", "aero/CL", "aero/CD", "aero/CY",
-                               "aero/Cm")]
+                               "aero/Cm", *FLOWN)]
     for s in vehicle.surfaces:
         n, nm = s.mesh.n_span, s.name
         out += [surface_signal(nm, c, doc=f"{c} of surface {nm} (its own area and MAC)")

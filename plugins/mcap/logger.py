@@ -12,8 +12,8 @@ metadata: ``docs/mcap.md``):
 - ``/aero/lifting_lines_N`` as ``foxglove.SceneUpdate`` every ``geometry_every`` ticks when the
   segments changed since the last one written (static geometry once; the entity's lifetime 0
   keeps it shown), and ``/tf`` (world -> vehicle) as ``foxglove.FrameTransform`` every
-  ``geometry_every`` ticks, in the z-up viewer frame, from the vehicle pose on the bus or,
-  where no plugin publishes one, the engine's flown ``engine.state`` (``pose.py``);
+  ``geometry_every`` ticks, in the z-up viewer frame, from the pose the engine flew
+  (``aero/position_N``, ``aero/q_NB``), else the driver's ``vehicle/*`` (``pose.py``);
 - metadata ``vortexhub.run`` (clock, case) and ``vortexhub.scenario`` (the resolved config from
   the ``run/config`` resource, also the attachment ``scenario.json``) at setup, so that a killed
   run's log has them; at finalize, from the summary the runner hands over through
@@ -141,8 +141,7 @@ class McapLogger(Observer):
             if not self._selected(sig.name, used):
                 continue
             self._add_signal_channel(sig, ctx)
-        self._pose = PoseSource(ctx.signals, ctx.resources.get(RUN_CONFIG.name)
-                                if RUN_CONFIG.name in ctx.resources else None)
+        self._pose = PoseSource(ctx.signals)
         if cfg.transforms and self._pose.available:
             sid = self._w.add_schema("foxglove.FrameTransform", SCHEMAS["foxglove.FrameTransform"])
             self._tf_cid = self._w.add_channel(TF_TOPIC, sid, {

@@ -33,14 +33,13 @@ from pydantic import Field
 from vortexhub.core.bus import Observer, PluginSpec, Role, SetupContext, Signal, Snapshot
 from vortexhub.core.bus.time import to_s
 from vortexhub.core.config.base import StrictModel
-from vortexhub.core.signals import RUN_CONFIG, shared
-from vortexhub.plugins.monitors.reference import SpanwiseReference, config_alpha_deg
+from vortexhub.core.signals import shared
+from vortexhub.plugins.monitors.reference import SpanwiseReference
 
 SPAN_COORDINATES = ("eta_span", "y_span", "span_y", "eta", "y", "s_span", "r_span")
 _VECTORS = ("aero/force_B", "aero/moment_B")
 _SURFACE_ARRAY = re.compile(r"^aero/([^/]+)/([^/]+)$")
-_ALPHA = "fdm/alpha"
-_STATE = ("vehicle/v_N", "vehicle/q_NB")
+_ALPHA = "aero/alpha"
 
 
 class Spectrum(StrictModel):
@@ -98,10 +97,10 @@ class AeroMonitor(Observer):
 
     def spec(self) -> PluginSpec:
         inputs = [shared("aero/CL", optional=True), shared("aero/CD", optional=True)]
-        needs_alpha = any(r.alpha_column for r in self.config.reference)
+        if any(r.alpha_column for r in self.config.reference):
+            inputs.append(shared(_ALPHA, optional=True))
         return PluginSpec(inputs=inputs, role=Role.OBSERVER, observe_all=True,
-                          doc=self.doc_line(),
-                          requires=[RUN_CONFIG.with_optional(True)] if needs_alpha else [])
+                          doc=self.doc_line())
 
     # --------------------------------------------------------------------------- discovery
 
@@ -126,21 +125,16 @@ class AeroMonitor(Observer):
         self._latest: dict[str, np.ndarray] = {}
         self._section_hist: dict[str, deque] = {
             sig: deque(maxlen=window) for q in self.sections.values() for sig in q.values()}
-        self._alpha: list[float] = []  # fdm/alpha [rad] where a plugin publishes it
-        self._config_alpha_deg = config_alpha_deg(ctx.resources.get(RUN_CONFIG.name)) \
-            if RUN_CONFIG.name in ctx.resources else None
+        self._alpha: list[float] = []  # aero/alpha [rad], the angle the engine flew
         for ref in self.config.reference:
             if ref.alpha_column is None:
                 continue
-            if _ALPHA in cat:
-                ref.alphas()  # the file and its columns; the angle is matched at the end
-            elif any(n in cat for n in _STATE):
+            if _ALPHA not in cat:
                 raise ValueError(
                     f"reference {ref.file}: 'alpha_column' matches the case's angle of attack, "
-                    f"but a plugin publishes the vehicle state and nothing publishes {_ALPHA}; "
-                    f"give a fixed 'where: {{{ref.alpha_column}: ...}}'")
-            else:
-                ref.points(self._config_alpha_deg)  # refused now if it cannot be matched
+                    f"but nothing publishes {_ALPHA} (no aero engine with a vehicle); give a "
+                    f"fixed 'where: {{{ref.alpha_column}: ...}}'")
+            ref.alphas()  # the file and its columns now; the angle is matched at the end
 
     def _coordinate(self, quantities: dict[str, str]) -> str | None:
         if self.config.span_coordinate is not None:
@@ -240,14 +234,13 @@ class AeroMonitor(Observer):
         return float(freq[1:][np.argmax(power[1:])])
 
     def case_alpha_deg(self) -> float | None:
-        """The case's angle of attack [deg]: the mean of ``fdm/alpha`` over the figures' window
-        where a plugin publishes it, else that of the engine's constant state
-        (``engine.state``, ``engine.freestream_N`` in the ``run/config`` resource):
-        ``atan2(V_z, V_x)`` of ``V_B = C_BN (v_N - u_inf)``; None where neither is known."""
-        if self._alpha:
-            a = np.asarray(self._alpha)
-            return float(np.degrees(np.mean(a[-self._window(a.size):])))
-        return self._config_alpha_deg
+        """The case's angle of attack [deg]: the mean of ``aero/alpha`` (the angle the engine
+        flew, ``atan2(V_z, V_x)`` of the airspeed in B) over the figures' window; None before
+        the first tick."""
+        if not self._alpha:
+            return None
+        a = np.asarray(self._alpha)
+        return float(np.degrees(np.mean(a[-self._window(a.size):])))
 
     def reference_points(self, ref: SpanwiseReference) -> tuple[np.ndarray, np.ndarray]:
         """The measured points of ``ref``, matched to :meth:`case_alpha_deg` where it has an

@@ -11,7 +11,7 @@ from pydantic import Field, ValidationInfo, field_validator, model_validator
 
 from vortexhub.core.config.base import StrictModel
 
-__all__ = ["SpanwiseReference", "config_alpha_deg"]
+__all__ = ["SpanwiseReference"]
 
 
 class SpanwiseReference(StrictModel):
@@ -139,20 +139,3 @@ class SpanwiseReference(StrictModel):
         y1 = np.array([y[r1][x1 == c][0] for c in common])
         w = (alpha_deg - a0) / (a1 - a0)
         return common, y0 + w * (y1 - y0)
-
-
-def config_alpha_deg(config: dict | None) -> float | None:
-    """Angle of attack [deg] of the engine's constant state in a resolved scenario (None
-    without an engine state)."""
-    from vortexhub.core.kinematics.frames import dcm_from_euler
-
-    engine = (config or {}).get("engine") or {}
-    state = engine.get("state")
-    if not state:
-        return None
-    C_NB = dcm_from_euler(np.radians(np.asarray(state.get("euler_deg", (0, 0, 0)), float)))
-    wind = np.asarray(engine.get("freestream_N") or (0.0, 0.0, 0.0), float)
-    v_B = C_NB.T @ (np.asarray(state.get("v_N", (0, 0, 0)), float) - wind)
-    if np.linalg.norm(v_B) == 0.0:
-        return None
-    return float(np.degrees(np.arctan2(v_B[2], v_B[0])))

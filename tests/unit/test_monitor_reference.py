@@ -13,8 +13,9 @@ from pydantic import ValidationError
 from vortexhub.core.bus import Bus, Plugin, PluginSpec, Signal, Status
 from vortexhub.core.bus.time import to_ns
 from vortexhub.core.config.vehicle import resolve_data_path
+from vortexhub.core.signals import shared
 from vortexhub.plugins.monitors.aero import AeroMonitor
-from vortexhub.plugins.monitors.reference import SpanwiseReference, config_alpha_deg
+from vortexhub.plugins.monitors.reference import SpanwiseReference
 
 TABLE = str(resolve_data_path("data/weber_table3_sectional_cl.csv"))
 Y = np.linspace(-0.95, 0.95, 8)
@@ -59,44 +60,27 @@ def test_unmatched_angles_are_refused_with_the_available_values():
         _ref(alpha_column="alpha").points(4.2)
 
 
-def test_config_alpha_of_the_engine_state():
-    cfg = {"engine": {"state": {"v_N": [49.7, 0.0, 0.0], "euler_deg": [0.0, 4.2, 0.0]},
-                      "freestream_N": [0.0, 0.0, 0.0]}}
-    assert config_alpha_deg(cfg) == pytest.approx(4.2, abs=1e-12)
-    # still vehicle in a 10 m/s headwind with 1 m/s updraft (wind from below): +5.71 deg more
-    cfg = {"engine": {"state": {"v_N": [0.0, 0.0, 0.0], "euler_deg": [0.0, 2.0, 0.0]},
-                      "freestream_N": [-10.0, 0.0, -1.0]}}
-    assert config_alpha_deg(cfg) == pytest.approx(2.0 + np.degrees(np.arctan(0.1)), abs=1e-12)
-    assert config_alpha_deg({"engine": {"state": {}}}) is None
-
-
 class Wing(Plugin):
-    """Publishes a fixed cl_span over 2y/b (and, if asked, fdm/alpha)."""
+    """Publishes a fixed cl_span over 2y/b (and, if asked, the engine's aero/alpha)."""
 
     def spec(self):
         outs = [Signal("aero/CL"), Signal("aero/wing/eta_span", "1", (8,)),
                 Signal("aero/wing/cl_span", "1", (8,))]
         if self.config.get("alpha_rad") is not None:
-            outs.append(Signal("fdm/alpha", "rad"))
+            outs.append(shared("aero/alpha"))
         return PluginSpec(outputs=outs, feedthrough=False)
 
     def get_outputs(self):
         out = {"aero/CL": 0.2, "aero/wing/eta_span": Y, "aero/wing/cl_span": 0.25 + 0 * Y}
         if self.config.get("alpha_rad") is not None:
-            out["fdm/alpha"] = self.config["alpha_rad"]
+            out["aero/alpha"] = self.config["alpha_rad"]
         return out
 
 
-def _monitor(tmp_path, ref, alpha_rad=None, alpha_state_deg=None):
+def _monitor(tmp_path, ref, alpha_rad=None):
     mon = AeroMonitor("monitor", AeroMonitor.Config.model_validate(
         {"plots": False, "csv": False, "reference": [ref]}))
-    resources = {}
-    if alpha_state_deg is not None:
-        resources["run/config"] = {"engine": {"state": {"v_N": [10.0, 0.0, 0.0],
-                                                        "euler_deg": [0, alpha_state_deg, 0]},
-                                              "freestream_N": [0.0, 0.0, 0.0]}}
-    bus = Bus([Wing("aero", {"alpha_rad": alpha_rad}), mon], to_ns(0.01), 4, run_dir=tmp_path,
-              resources=resources)
+    bus = Bus([Wing("aero", {"alpha_rad": alpha_rad}), mon], to_ns(0.01), 4, run_dir=tmp_path)
     return bus, mon
 
 
@@ -104,11 +88,9 @@ REF = {"surface": "wing", "file": TABLE, "x_column": "y_over_semispan_2y_b", "y_
        "alpha_column": "alpha_deg"}
 
 
-@pytest.mark.parametrize("source", ["state", "measured"])
-def test_monitor_matches_the_case_alpha(tmp_path, source):
-    alpha = 6.3
-    kw = {"alpha_state_deg": alpha} if source == "state" else {"alpha_rad": np.radians(alpha)}
-    bus, mon = _monitor(tmp_path, REF, **kw)
+def test_monitor_matches_the_case_alpha(tmp_path):
+    """The engine's aero/alpha (6.3 deg) selects the 6.3 deg row."""
+    bus, mon = _monitor(tmp_path, REF, alpha_rad=np.radians(6.3))
     assert bus.run().status == Status.OK
     x, y = _ref(where={"alpha_deg": 6.3}).points()
     calc = np.interp(x, Y[Y > 0], np.full(4, 0.25))
@@ -116,14 +98,14 @@ def test_monitor_matches_the_case_alpha(tmp_path, source):
         np.sqrt(np.mean((calc - y) ** 2)), rel=1e-12)
 
 
-def test_monitor_refuses_an_unmatched_state_alpha_at_setup(tmp_path):
-    bus, _ = _monitor(tmp_path, REF, alpha_state_deg=5.0)
+def test_monitor_refuses_alpha_matching_without_an_engine_angle(tmp_path):
+    bus, _ = _monitor(tmp_path, REF)
     report = bus.run()
     assert report.status != Status.OK
-    assert "2.1, 4.2, 6.3, 8.4, 10.5" in str(report.to_dict())
+    assert "nothing publishes aero/alpha" in str(report.to_dict())
 
 
-def test_monitor_logs_an_unmatched_measured_alpha(tmp_path):
+def test_monitor_logs_an_unmatched_alpha(tmp_path):
     bus, mon = _monitor(tmp_path, REF, alpha_rad=np.radians(5.0))
     assert bus.run().status == Status.OK
     assert "wing/cl_span_rms" not in mon.summary()
