@@ -34,6 +34,7 @@ import numpy as np
 from vortexhub.core.aero.biot_savart import segments_velocity
 from vortexhub.core.aero.forces import StripLoads, lattice_loads
 from vortexhub.core.aero.lattice import Lattice, build_lattice, te_closure_segments, with_segments
+from vortexhub.core.aero.lattice_solve import LatticeSystem, lattice_key
 from vortexhub.core.aero.shedding import trailing_particles, unsteady_particles, wake_gap
 from vortexhub.core.config.engine import LatticeSettings, WakeSettings
 from vortexhub.core.kinematics.systems import kinematic_velocity
@@ -81,10 +82,24 @@ class SurfaceCoupling:
         Uniform wind [m/s] (``engine.freestream_N``, the one the solver convects with).
     solver : vortexhub.core.vpm.solver.VPMSolver
         Its ``field`` receives the shed particles.
+    matrix_frame : {"N", "B"}
+        Frame the influence matrix is assembled in; its LU factors are reused while its inputs
+        in that frame are unchanged, bit for bit (:mod:`vortexhub.core.aero.lattice_solve`).
+        ``"N"`` (default) reuses them only where the lattice does not move in N (a vehicle at
+        rest in a wind), so Γ is exactly what a fresh solve gives. ``"B"`` reuses them for a
+        rigid vehicle whose tilting systems hold still (one factorisation per closure state),
+        but Γ changes in the last bits: measured on the swept wing (40 steps), figures move by
+        ~1e-8 relative, which shows at 6 digits only in noise-level figures (one exactly-zero
+        particle not shed, n_particles 8040 -> 8039; final_CY -2.84e-9 -> -2.50e-9;
+        CL_std_last_10pct 9.54903e-6 -> 9.54886e-6). After the one-BLAS-thread fix the
+        assembly and factorisation cost ~0.7 ms per step, so ``"N"`` is the default.
     """
 
     def __init__(self, vehicle: Vehicle, wake: WakeSettings, lattice: LatticeSettings,
-                 freestream_N, solver):
+                 freestream_N, solver, matrix_frame: str = "N"):
+        if matrix_frame not in ("N", "B"):
+            raise ValueError(f"matrix_frame must be 'N' or 'B', got {matrix_frame!r}")
+        self.matrix_frame = matrix_frame
         self.vehicle = vehicle
         self.wake = wake
         self.lattice_settings = lattice
@@ -100,6 +115,7 @@ class SurfaceCoupling:
         self.gamma_prev: np.ndarray | None = None
         self.nodes_prev: list[np.ndarray] | None = None
         self.last: SurfaceStep | None = None
+        self.system = LatticeSystem()
         ref = vehicle.reference
         self.sigma_surface = wake.sigma_surface or 0.05 * ref.span
 
@@ -107,6 +123,10 @@ class SurfaceCoupling:
         """Lattice of node arrays (one per surface, vehicle order)."""
         return build_lattice(nodes, self._names, self._eta, self._chords, self._shed,
                              eps=self.lattice_settings.core)
+
+    def _closed(self, lat: Lattice, closing: bool) -> Lattice:
+        """The lattice of the solve: with the trailing-edge closure when ``closing``."""
+        return with_segments(lat, *te_closure_segments(lat)) if closing else lat
 
     def _field_velocity(self, targets: np.ndarray) -> np.ndarray:
         """Velocity of the particle field at the lattice's points [m/s] (no freestream).
@@ -171,8 +191,11 @@ class SurfaceCoupling:
             g_old = -g_prev[c_owner]
             u_cp = u_cp + segments_velocity(lat.cp, c1, c2, g_old, lat.eps)
             u_old_bm = segments_velocity(lat.bound_mid, c1, c2, g_old, lat.eps)
-        A = lat_solve.normalwash_matrix()
-        gamma = np.linalg.solve(A, -np.sum(u_cp * lat.normal, axis=1))
+        # the influence matrix in matrix_frame, refactorised only when its inputs change
+        lat_A = lat_solve if self.matrix_frame == "N" else \
+            self._closed(self.lattice(self.vehicle.nodes_B(tilts)), closing)
+        gamma = self.system.solve(lattice_key(lat_A), lat_A.normalwash_matrix,
+                                  -np.sum(u_cp * lat.normal, axis=1))
         if self.lattice_settings.relaxation < 1.0 and not first:
             r = self.lattice_settings.relaxation
             gamma = r * gamma + (1.0 - r) * g_prev
