@@ -104,10 +104,17 @@ class LatticeSettings(StrictModel):
         Γ = r Γ_solved + (1 - r) Γ_previous (FLOWUnsteady's ``vlm_rlx``; 1 = none).
     core : float
         Core of the lattice's vortex segments relative to their length [1].
+    matrix_frame : {'N', 'B'}
+        Frame the influence matrix is assembled in; its LU factors are reused while their
+        inputs in that frame are unchanged bit for bit. ``N`` (default): only where the lattice
+        does not move in N, so Γ is exactly a fresh solve's. ``B``: for a rigid vehicle whose
+        tilting systems hold still (one factorisation per closure state), Γ equal to ~1e-11
+        (``core/engine/surfaces.py`` documents the measured effect).
     """
 
     relaxation: float = Field(default=1.0, gt=0, le=1)
     core: float = Field(default=1e-6, gt=0, lt=0.5)
+    matrix_frame: Literal["N", "B"] = "N"
 
 
 class EngineSettings(StrictModel):

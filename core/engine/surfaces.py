@@ -83,7 +83,8 @@ class SurfaceCoupling:
     solver : vortexhub.core.vpm.solver.VPMSolver
         Its ``field`` receives the shed particles.
     matrix_frame : {"N", "B"}
-        Frame the influence matrix is assembled in; its LU factors are reused while its inputs
+        ``engine.lattice.matrix_frame`` (default: ``lattice.matrix_frame``). Frame the influence
+        matrix is assembled in; its LU factors are reused while its inputs
         in that frame are unchanged, bit for bit (:mod:`vortexhub.core.aero.lattice_solve`).
         ``"N"`` (default) reuses them only where the lattice does not move in N (a vehicle at
         rest in a wind), so Γ is exactly what a fresh solve gives. ``"B"`` reuses them for a
@@ -96,7 +97,8 @@ class SurfaceCoupling:
     """
 
     def __init__(self, vehicle: Vehicle, wake: WakeSettings, lattice: LatticeSettings,
-                 freestream_N, solver, matrix_frame: str = "N"):
+                 freestream_N, solver, matrix_frame: str | None = None):
+        matrix_frame = lattice.matrix_frame if matrix_frame is None else matrix_frame
         if matrix_frame not in ("N", "B"):
             raise ValueError(f"matrix_frame must be 'N' or 'B', got {matrix_frame!r}")
         self.matrix_frame = matrix_frame

@@ -135,3 +135,12 @@ def test_cli_checkpoint_and_restart(tmp_path):
                                   "--out", str(tmp_path / "d")])
     assert foreign.exit_code == 2 and "differs at run.dt" in foreign.output
     assert not (tmp_path / "c").exists() and not (tmp_path / "d").exists()
+
+
+def test_lattice_matrix_frame_comes_from_the_engine_config(tmp_path):
+    sim = vortexhub.Simulation("swept_wing", ["engine.lattice.matrix_frame=B",
+                                              "plugins.log.enabled=false",
+                                              "plugins.vtk.enabled=false"], out=tmp_path)
+    sim.start()
+    assert sim.bus.plugins["aero"].coupling.matrix_frame == "B"
+    sim.finish()
