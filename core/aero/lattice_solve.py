@@ -8,8 +8,11 @@ Two things make the small dense solve (~100 to ~1000 unknowns) cheap in the engi
   100×100 ``numpy.linalg.solve`` of the swept wing took 40-90 ms inside the run (as much CPU
   as wall time) against 0.25 ms on one thread. :func:`blas_single_thread` limits every loaded
   BLAS to one thread (``threadpoolctl``) around the factorisation and the substitution only;
-  the rest of the process keeps its settings. One thread gives the same bits as numpy's
-  default did in the packaged scenarios.
+  the rest of the process keeps its settings. The factors come from scipy's LAPACK
+  (``getrf``/``getrs``), whose OpenBLAS build is not numpy's: against ``numpy.linalg.solve``
+  the swept wing's figures move in the last bits (at most 4e-15 relative, the noise-level
+  ``final_CY`` 3e-9 relative; measured by swapping the solve back), heaving_wing and
+  tandem_canard not at all.
 - **Reuse.** :class:`LatticeSystem` keeps the LU factors while the matrix's inputs are the
   same, bit for bit (:func:`lattice_key`): the matrix would then be the same, so reusing its
   factors changes nothing, not even the last bit. The caller chooses the frame the matrix is
