@@ -12,7 +12,8 @@ It mirrors the FMI calls (``setup_experiment``, ``enter/exit_initialization_mode
   status true; FMI 3: ``terminateSimulation`` or an early return) reported as a
   :class:`StepResult`, never as an error.
 
-It knows nothing of the bus. Time is in seconds here (FMI's own unit).
+It knows nothing of the bus. Time is in seconds here (FMI's own unit). The model description
+(:class:`ModelInfo`, :class:`Variable`) is read in :mod:`vortexhub.adapters.fmi_model`.
 """
 
 from __future__ import annotations
@@ -22,22 +23,23 @@ import shutil
 from ctypes import byref
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+
+from vortexhub.adapters.fmi_model import (  # noqa: F401 - re-exported
+    _FMI2_TYPES,
+    _FMI3_TYPES,
+    BUS_TYPES,
+    INTEGER_TYPES,
+    REAL_TYPES,
+    ModelInfo,
+    UnitDefinition,
+    Variable,
+    model_info,
+    read_model_info,
+)
 
 STATUS_NAMES = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
 _LOG_LEVELS = (logging.INFO, logging.WARNING, logging.WARNING, logging.ERROR, logging.CRITICAL,
                logging.INFO)
-_FMI2_TYPES = {"Real": "Real", "Integer": "Integer", "Enumeration": "Integer",
-               "Boolean": "Boolean", "String": "String"}
-_FMI3_TYPES = {"Float64": "Float64", "Float32": "Float32", "Int8": "Int8", "UInt8": "UInt8",
-               "Int16": "Int16", "UInt16": "UInt16", "Int32": "Int32", "UInt32": "UInt32",
-               "Int64": "Int64", "UInt64": "UInt64", "Enumeration": "Int64",
-               "Boolean": "Boolean", "String": "String"}
-REAL_TYPES = ("Real", "Float64", "Float32")
-INTEGER_TYPES = ("Integer", "Enumeration", "Int8", "UInt8", "Int16", "UInt16", "Int32",
-                 "UInt32", "Int64", "UInt64")
-
-
 class FMIError(RuntimeError):
     """An FMI function returned a status above warning.
 
@@ -62,128 +64,6 @@ class FMIError(RuntimeError):
         self.fmu_message = message
         text = f"FMU '{fmu}': {function} returned {self.status_name}"
         super().__init__(f"{text}: {message}" if message else text)
-
-
-@dataclass(frozen=True)
-class Variable:
-    """One model variable of the model description.
-
-    Attributes
-    ----------
-    name, type, causality, variability : str
-        As declared (``type``: ``Real``/``Integer``/``Boolean`` in FMI 2, ``Float64`` ... in 3).
-    vr : int
-        Value reference.
-    unit : str or None
-        Declared unit (directly or through its declared type).
-    start : str or None
-        Declared start value (text, as in the XML).
-    description : str
-        Its description.
-    """
-
-    name: str
-    vr: int
-    type: str
-    causality: str
-    variability: str
-    unit: str | None
-    start: str | None
-    description: str
-
-
-@dataclass(frozen=True)
-class ModelInfo:
-    """What the model description says, in the form the callers need.
-
-    Attributes
-    ----------
-    fmi_version : int
-        2 or 3.
-    model_name, model_identifier, guid : str
-        Identity of the model.
-    variables : dict
-        Name -> :class:`Variable`, in declaration order.
-    output_dependencies : dict
-        Output name -> names of the variables it depends on at the same instant, or None when
-        the model structure does not say (then it depends on every input).
-    can_get_set_state, can_serialize_state : bool
-        Capability flags of the co-simulation interface.
-    default_step : float or None
-        ``DefaultExperiment/stepSize`` [s].
-    """
-
-    fmi_version: int
-    model_name: str
-    model_identifier: str
-    guid: str
-    variables: dict[str, Variable]
-    output_dependencies: dict[str, list[str] | None]
-    can_get_set_state: bool
-    can_serialize_state: bool
-    default_step: float | None
-
-    def names(self, causality: str) -> list[str]:
-        """Names of the variables of one causality (``input``, ``output``, ``parameter``)."""
-        return [v.name for v in self.variables.values() if v.causality == causality]
-
-    def depends_on_inputs(self, output: str, inputs: set[str] | None = None) -> bool:
-        """Whether ``output`` depends at the same instant on an input (of ``inputs``)."""
-        deps = self.output_dependencies.get(output)
-        if deps is None:
-            return True
-        known = set(self.names("input")) if inputs is None else inputs
-        return any(d in known for d in deps)
-
-
-def read_model_info(path: str | Path) -> ModelInfo:
-    """Read the model description of a ``.fmu`` (or an extracted folder, or the XML itself).
-
-    Raises
-    ------
-    FileNotFoundError
-        If ``path`` does not exist.
-    ValueError
-        If the FMU is not FMI 2 or 3, or has no co-simulation interface.
-    """
-    from fmpy import read_model_description
-
-    path = Path(path)
-    if not path.exists():
-        raise FileNotFoundError(f"FMU not found: {path}")
-    md = read_model_description(str(path), validate=True)
-    return model_info(md, str(path))
-
-
-def model_info(md: Any, where: str = "FMU") -> ModelInfo:
-    """Convert an fmpy ``ModelDescription`` to :class:`ModelInfo`."""
-    major = int(str(md.fmiVersion).split(".")[0])
-    if major not in (2, 3):
-        raise ValueError(f"{where}: FMI {md.fmiVersion} is not supported (FMI 2.0 or 3.0 only)")
-    if md.coSimulation is None:
-        raise ValueError(f"{where}: the FMU has no co-simulation interface")
-    variables = {}
-    for v in md.modelVariables:
-        unit = v.unit
-        if unit is None and v.declaredType is not None:
-            unit = getattr(v.declaredType, "unit", None)
-        variables[v.name] = Variable(v.name, int(v.valueReference), v.type, v.causality or "local",
-                                     v.variability or "continuous", unit or None,
-                                     None if v.start is None else str(v.start),
-                                     v.description or "")
-    deps: dict[str, list[str] | None] = {}
-    for unknown in md.outputs:
-        deps[unknown.variable.name] = (None if unknown.dependencies is None
-                                       else [d.name for d in unknown.dependencies])
-    for name, var in variables.items():
-        if var.causality == "output" and name not in deps:
-            deps[name] = None
-    cs = md.coSimulation
-    step = md.defaultExperiment.stepSize if md.defaultExperiment is not None else None
-    return ModelInfo(major, md.modelName or "", cs.modelIdentifier, md.guid or "", variables, deps,
-                     bool(getattr(cs, "canGetAndSetFMUstate", False)),
-                     bool(getattr(cs, "canSerializeFMUstate", False)),
-                     None if step is None else float(step))
 
 
 @dataclass(frozen=True)
@@ -414,8 +294,11 @@ class FMU:
         return f"fmi{self.info.fmi_version}{stem}"
 
     # ------------------------------------------------------------------ values by name
-    def _refs(self, names: tuple[str, ...]) -> tuple[str, list[int]]:
-        """(FMI type, value references) of variables that share one type; cached."""
+    def _refs(self, names: tuple[str, ...]) -> tuple[str, list[int], int]:
+        """(FMI type, value references, number of values) of variables of one type; cached.
+
+        An FMI 3 array variable counts its :attr:`Variable.size` values (row-major).
+        """
         hit = self._vr_cache.get(names)
         if hit is not None:
             return hit
@@ -427,23 +310,28 @@ class FMU:
         if len(types) != 1 or "?" in types:
             raise TypeError(f"FMU '{self.name}': variables {list(names)} have types {types}; "
                             "get/set one FMI type at a time")
-        hit = (types.pop(), [self.info.variables[n].vr for n in names])
+        variables = [self.info.variables[n] for n in names]
+        hit = (types.pop(), [v.vr for v in variables], sum(v.size for v in variables))
         self._vr_cache[names] = hit
         return hit
 
     def get(self, names: tuple[str, ...] | list[str]) -> list:
-        """Values of variables of one type (floats, ints or bools)."""
+        """Values of variables of one type (floats, ints or bools), arrays flattened."""
         names = tuple(names)
-        kind, vrs = self._refs(names)
-        return self._call(getattr(self._fmu, f"get{kind}"), self._fn(f"Get{kind}"), vrs)
+        kind, vrs, count = self._refs(names)
+        if count == len(vrs):
+            return self._call(getattr(self._fmu, f"get{kind}"), self._fn(f"Get{kind}"), vrs)
+        return self._call(getattr(self._fmu, f"get{kind}"), self._fn(f"Get{kind}"), vrs,
+                          nValues=count)
 
     def set(self, names: tuple[str, ...] | list[str], values) -> None:
-        """Set variables of one type."""
+        """Set variables of one type (an array's values flattened, row-major, in order)."""
         names = tuple(names)
-        kind, vrs = self._refs(names)
+        kind, vrs, count = self._refs(names)
         values = list(values)
-        if len(values) != len(vrs):
-            raise ValueError(f"FMU '{self.name}': {len(names)} names but {len(values)} values")
+        if len(values) != count:
+            raise ValueError(f"FMU '{self.name}': {len(names)} variables of {count} values but "
+                             f"{len(values)} values given")
         self._call(getattr(self._fmu, f"set{kind}"), self._fn(f"Set{kind}"), vrs, values)
 
     def get_real(self, names) -> list[float]:

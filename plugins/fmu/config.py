@@ -42,10 +42,10 @@ from typing import Any, Literal
 
 from pydantic import Field, PrivateAttr, ValidationInfo, model_validator
 
-from vortexhub.adapters.fmi import INTEGER_TYPES, REAL_TYPES, ModelInfo, model_info
+from vortexhub.adapters.fmi_model import REAL_TYPES, ModelInfo, model_info
 from vortexhub.core.config.base import StrictModel
 from vortexhub.core.kinematics.timefunc import TimeFunction
-from vortexhub.plugins.fmu import units
+from vortexhub.plugins.fmu import checks, units
 from vortexhub.plugins.fmu.build import SHIPPED, model_description_text
 
 # Shapes of the shared vector signals (docs/design.md section 3), used when ``index`` is given
@@ -54,6 +54,9 @@ KNOWN_SHAPES: dict[str, tuple[int, ...]] = {
     "vehicle/position_N": (3,), "vehicle/q_NB": (4,), "vehicle/euler": (3,),
     "vehicle/v_N": (3,), "vehicle/omega_B": (3,), "aero/force_B": (3,), "aero/moment_B": (3,),
 }
+
+
+StartValue = bool | int | float | list[bool | int | float]
 
 
 class SignalMap(StrictModel):
@@ -73,6 +76,11 @@ class SignalMap(StrictModel):
     offset: float = 0.0
     start: float | None = Field(None, description="outputs: start value on the bus")
     optional: bool = Field(False, description="inputs: may stay unconnected")
+    threshold: float | None = Field(None, description="Boolean inputs: true where the bus value "
+                                    "> threshold (without it, only a bool signal may feed one)")
+    feedthrough: bool | None = Field(None, description="outputs: override the model structure "
+                                     "(whether the output depends on the inputs at the same "
+                                     "instant)")
 
     @model_validator(mode="before")
     @classmethod
@@ -117,7 +125,11 @@ class FMUConfig(StrictModel):
     fmi_version: Literal[2, 3] = Field(2, description="shipped FMUs: which FMI version")
     inputs: dict[str, SignalMap] = Field(default_factory=dict)
     outputs: dict[str, SignalMap] = Field(default_factory=dict)
-    parameters: dict[str, bool | int | float] = Field(default_factory=dict)
+    parameters: dict[str, StartValue] = Field(default_factory=dict, description="start values "
+                                              "of parameters (or of any variable with a start)")
+    start_values: dict[str, StartValue] = Field(
+        default_factory=dict, description="start values of any variable whose start may be set "
+        "(states such as h, x0 included; an array as a list, row-major), as fmpy's start_values")
     step: float | None = Field(None, gt=0, description="FMU communication step [s]")
     tolerance: float | None = Field(None, gt=0, description="relative tolerance")
     instance_name: str | None = None
@@ -131,14 +143,19 @@ class FMUConfig(StrictModel):
 
     @model_validator(mode="after")
     def _check(self, info: ValidationInfo) -> FMUConfig:
-        base = (info.context or {}).get("base_dir") if info is not None else None
+        context = (info.context or {}) if info is not None else {}
+        base = context.get("base_dir")
         if self.fmu not in SHIPPED:
             path = Path(self.fmu).expanduser()
             self._path = path if path.is_absolute() or base is None else Path(base) / path
-        problems = check_config(self)
+        problems = check_config(self, context.get("run_dt"), context.get("plugin_period"))
         if problems:
             raise ValueError("\n    ".join(problems))
         return self
+
+    def all_start_values(self) -> dict[str, Any]:
+        """``parameters`` and ``start_values`` together (a name in both: ``start_values``)."""
+        return {**self.parameters, **self.start_values}
 
     @property
     def path(self) -> Path | None:
@@ -175,12 +192,16 @@ def _unknown(kind: str, name: str, choices: list[str]) -> str:
     return f"the FMU has no {kind} '{name}'{_suggest(name, choices)}; its {kind}s: {listed}"
 
 
-def check_config(cfg: FMUConfig) -> list[str]:
+def check_config(cfg: FMUConfig, dt: float | None = None,
+                 period: int | None = None) -> list[str]:
     """Every problem of ``cfg`` against the FMU's model description, one line each.
 
-    Checks: the file exists and is an FMI 2/3 co-simulation FMU; every mapped name is an input,
-    output or parameter of the FMU (closest names suggested); units agree; parameter types fit;
-    no bus signal (component) is written twice; vector components are inside the shape.
+    Checks: the file exists and is an FMI 2/3 co-simulation FMU (``fmi_version``, if given
+    with a path, must be its version); every mapped name is an input, output or parameter of
+    the FMU (closest names suggested) of a type the bus carries; units agree; start values
+    are settable and fit type and shape; no bus signal (component) is written twice; vector
+    components are inside the shape; with the run's ``dt`` and the plugin's ``period``, the
+    step (and the FMU's default step) against ``period * dt``.
     """
     if cfg.fmu not in SHIPPED:
         path = cfg.path
@@ -190,9 +211,8 @@ def check_config(cfg: FMUConfig) -> list[str]:
         info = cfg.model_info()
     except Exception as exc:  # noqa: BLE001 - any unreadable FMU is one config problem
         return [f"fmu: cannot read the model description of {cfg.fmu}: {exc}"]
-    problems: list[str] = []
+    problems: list[str] = checks.version(cfg, info, SHIPPED)
     inputs, outputs = info.names("input"), info.names("output")
-    params = info.names("parameter")
     for key, entries, allowed, kind, to_fmu in (("inputs", cfg.inputs, inputs, "input", True),
                                                 ("outputs", cfg.outputs, outputs, "output",
                                                  False)):
@@ -203,11 +223,16 @@ def check_config(cfg: FMUConfig) -> list[str]:
                 problems.append(f"{key}.{name}: {_unknown(kind, name, allowed)}")
                 continue
             var = info.variables[name]
+            why = checks.mapping(key, entry, var)
+            if why:
+                problems.append(f"{key}.{name}: {why}")
+                continue
             if var.type not in REAL_TYPES and (entry.scaled or entry.unit):
                 problems.append(f"{key}.{name}: scale/offset/unit apply to real variables only "
                                 f"('{name}' is {var.type})")
             if var.unit and entry.unit:
-                why = units.compare(var.unit, entry.unit, entry.scaled, to_fmu)
+                why = units.compare(var.unit, entry.unit, entry.scaled, to_fmu,
+                                    info.unit_definitions.get(var.unit))
                 if why:
                     problems.append(f"{key}.{name}: {why}")
             shape = entry.bus_shape()
@@ -240,15 +265,6 @@ def check_config(cfg: FMUConfig) -> list[str]:
             problems.append(f"outputs.{name}: bus signal '{entry.signal}' is already written "
                             f"by FMU output '{other}'")
         written[slot] = name
-    for name, value in cfg.parameters.items():
-        if name not in params and name not in inputs:
-            problems.append(f"parameters.{name}: {_unknown('parameter', name, params)}")
-            continue
-        kind = info.variables[name].type
-        if kind == "Boolean" and not isinstance(value, bool):
-            problems.append(f"parameters.{name}: expected true or false (Boolean)")
-        elif kind in INTEGER_TYPES and (isinstance(value, bool) or not isinstance(value, int)):
-            problems.append(f"parameters.{name}: expected an integer ({kind})")
-        elif kind in REAL_TYPES and isinstance(value, bool):
-            problems.append(f"parameters.{name}: expected a number ({kind})")
+    problems += checks.start_values(cfg, info, _unknown)
+    problems += checks.step(cfg, info, dt, period)
     return problems

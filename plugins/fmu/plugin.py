@@ -27,10 +27,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vortexhub.adapters.fmi import FMU, INTEGER_TYPES, REAL_TYPES, FMIError
+from vortexhub.adapters.fmi import FMU, FMIError
+from vortexhub.adapters.fmi_model import INTEGER_TYPES, REAL_TYPES
 from vortexhub.core.bus import Plugin, PluginSpec, SetupContext, Signal, Status
 from vortexhub.core.signals import frame_of
-from vortexhub.plugins.fmu import units
+from vortexhub.plugins.fmu import checks, units
 from vortexhub.plugins.fmu.build import resolve_fmu
 from vortexhub.plugins.fmu.config import FMUConfig, SignalMap, check_config
 from vortexhub.plugins.fmu.metrics import step_response
@@ -94,6 +95,12 @@ class FMUPlugin(Plugin):
         fmu_unit = self.config.model_info().variables[links[0].var].unit
         return units.bus_style(fmu_unit) if fmu_unit else "1"
 
+    def _shape(self, links: list[_Link]) -> tuple[int, ...]:
+        """Bus shape: an FMI 3 array variable's own shape, else the map's."""
+        var = self.config.model_info().variables[links[0].var]
+        return var.shape if var.shape and links[0].entry.index is None else \
+            links[0].entry.bus_shape()
+
     def spec(self) -> PluginSpec:
         """Inputs, outputs and feedthrough from the config and the model description."""
         info = self.config.model_info()
@@ -101,7 +108,7 @@ class FMUPlugin(Plugin):
         inputs = []
         for signal, links in self._groups(self.config.inputs).items():
             kinds = {_kind(info.variables[lk.var].type) for lk in links}
-            inputs.append(Signal(signal, self._bus_unit(links), links[0].entry.bus_shape(),
+            inputs.append(Signal(signal, self._bus_unit(links), self._shape(links),
                                  _DTYPES[kinds.pop()] if len(kinds) == 1 else "float64",
                                  frame=frame_of(signal),
                                  optional=all(lk.entry.optional for lk in links),
@@ -109,7 +116,7 @@ class FMUPlugin(Plugin):
         outputs, feedthrough = [], {}
         for signal, links in self._groups(self.config.outputs).items():
             kind = _kind(info.variables[links[0].var].type)
-            shape = links[0].entry.bus_shape()
+            shape = self._shape(links)
             start = np.zeros(shape, dtype=_DTYPES[kind])
             for lk in links:
                 value = lk.entry.start if lk.entry.start is not None else 0
@@ -120,8 +127,9 @@ class FMUPlugin(Plugin):
             outputs.append(Signal(signal, self._bus_unit(links), shape, _DTYPES[kind],
                                   frame=frame_of(signal), start=start, doc=f"FMU output "
                                   f"{', '.join(lk.var for lk in links)}"))
-            feedthrough[signal] = any(info.depends_on_inputs(lk.var, mapped_inputs)
-                                      for lk in links)
+            feedthrough[signal] = any(
+                lk.entry.feedthrough if lk.entry.feedthrough is not None
+                else info.depends_on_inputs(lk.var, mapped_inputs) for lk in links)
         for lk in self._published():
             outputs.append(Signal(lk.entry.signal, self._bus_unit([lk]), (),
                                   start=float(lk.entry.function.value(0.0)),
@@ -136,14 +144,16 @@ class FMUPlugin(Plugin):
         """Build (shipped FMU) and instantiate; check the FMU step against period * dt."""
         cfg = self.config
         self.step_ns = ctx.period * ctx.dt_ns
-        if cfg.step is not None and abs(round(cfg.step * 1e9) - self.step_ns) > 0:
-            need = cfg.step * 1e9 / ctx.dt_ns
-            hint = f"set `period: {round(need)}` on this plugin" if \
-                abs(need - round(need)) < 1e-9 and round(need) >= 1 else \
-                "choose a step that is a multiple of run.dt"
-            raise ValueError(f"config step = {cfg.step:g} s but the plugin runs every "
-                             f"{ctx.period} tick(s) of dt = {ctx.dt_ns / 1e9:g} s "
-                             f"(= {self.step_ns / 1e9:g} s): {hint}")
+        if cfg.step is not None:
+            why = checks.step_mismatch(cfg.step, ctx.period, ctx.dt_ns)
+            if why:
+                raise ValueError(why)
+        default = cfg.model_info().default_step
+        if cfg.step is None and default is not None and round(default * 1e9) != self.step_ns:
+            ctx.log.warning("FMU %s: its default step (DefaultExperiment stepSize) is %g s but "
+                            "it steps every %g s here (period %d x dt %g s); give `step:` to "
+                            "confirm the step, or set the period", cfg.fmu, default,
+                            self.step_ns / 1e9, ctx.period, ctx.dt_ns / 1e9)
         path = resolve_fmu(cfg.fmu, cfg.fmi_version) if cfg.path is None else cfg.path
         self.fmu = FMU(path, cfg.instance_name or self.name, logger=ctx.log.getChild("fmu"),
                        logging_on=cfg.logging_on)
@@ -153,54 +163,86 @@ class FMUPlugin(Plugin):
         self._held = {s.name: s.start_value() for s in self.spec().outputs}
 
     @staticmethod
-    def _tables(links: Mapping[str, SignalMap], info) -> dict[str, tuple]:
-        """Per kind: (names tuple, list of map entries), in one FMI call each."""
-        tables: dict[str, tuple[list, list]] = {}
+    def _tables(links: Mapping[str, SignalMap], info) -> dict[tuple[str, str], tuple]:
+        """Per (kind, FMI type): (names, map entries, sizes), in one FMI call each."""
+        tables: dict[tuple[str, str], tuple[list, list, list]] = {}
         for var, entry in links.items():
-            names, entries = tables.setdefault(_kind(info.variables[var].type), ([], []))
+            v = info.variables[var]
+            names, entries, sizes = tables.setdefault((_kind(v.type), v.type), ([], [], []))
             names.append(var)
             entries.append(entry)
-        return {k: (tuple(n), e) for k, (n, e) in tables.items()}
+            sizes.append(v.size if v.shape else 0)
+        return {k: (tuple(n), e, z) for k, (n, e, z) in tables.items()}
 
     def initialize(self, t_ns: int) -> None:
-        """Set up the experiment, set the parameters, initialise."""
+        """Set up the experiment, set the start values, initialise.
+
+        As fmpy's ``simulate_fmu``: variables with ``initial = approx`` (not inputs) before
+        initialisation mode, every other one in it.
+        """
         fmu, cfg = self.fmu, self.config
-        fmu.setup_experiment(start_time=t_ns / 1e9, tolerance=cfg.tolerance)
-        fmu.enter_initialization_mode()
-        by_kind: dict[str, tuple[list, list]] = {}
-        for name, value in cfg.parameters.items():
-            names, values = by_kind.setdefault(_kind(fmu.info.variables[name].type), ([], []))
+        early: dict[tuple, tuple[list, list]] = {}
+        late: dict[tuple, tuple[list, list]] = {}
+        for name, value in cfg.all_start_values().items():
+            var = fmu.info.variables[name]
+            table = early if var.initial == "approx" and var.causality != "input" else late
+            names, values = table.setdefault((_kind(var.type), var.type), ([], []))
             names.append(name)
-            values.append(value)
-        for kind, (names, values) in by_kind.items():
+            values.extend(value if isinstance(value, list) else [value])
+        fmu.setup_experiment(start_time=t_ns / 1e9, tolerance=cfg.tolerance)
+        for (kind, _), (names, values) in early.items():
+            getattr(fmu, f"set_{kind}")(names, values)
+        fmu.enter_initialization_mode()
+        for (kind, _), (names, values) in late.items():
             getattr(fmu, f"set_{kind}")(names, values)
         fmu.exit_initialization_mode()
         self._initialized = True
 
+    def _boolean(self, e: SignalMap, v: np.ndarray) -> np.ndarray:
+        if e.threshold is not None:
+            return v > e.threshold
+        if v.dtype != np.bool_:
+            raise TypeError(f"plugin '{self.name}': bus signal '{e.signal}' ({v.dtype}) feeds a "
+                            "Boolean FMU input: publish a bool signal or give `threshold:` "
+                            "(true where the value is above it)")
+        return v
+
     def set_inputs(self, inputs: Mapping[str, np.ndarray]) -> None:
         """Convert the bus values and set them on the FMU."""
-        for kind, (names, entries) in self._in.items():
+        for (kind, _), (names, entries, sizes) in self._in.items():
             values = []
-            for e in entries:
+            for e, size in zip(entries, sizes, strict=True):
                 if e.function is not None:
                     values.append(e.scale * float(e.function.value(self.fmu.time)) + e.offset)
                     continue
                 v = np.asarray(inputs[e.signal])
                 v = v[e.index] if e.index is not None else v
-                values.append(e.scale * float(v) + e.offset if kind == "real" else v.item())
+                if kind == "real":
+                    v = e.scale * v.astype(float) + e.offset
+                elif kind == "boolean":
+                    v = self._boolean(e, v)
+                if size:
+                    values.extend(v.ravel().tolist())
+                else:
+                    values.append(v.item())
             getattr(self.fmu, f"set_{kind}")(names, values)
-            self._now.update(zip(names, values, strict=True))
+            if not any(sizes):
+                self._now.update(zip(names, values, strict=True))
 
     def get_outputs(self) -> dict[str, np.ndarray]:
         """Read the FMU outputs and convert them to bus values."""
         out = {k: v.copy() for k, v in self._held.items()}
         if self.config.report:
             self._record()
-        for kind, (names, entries) in self._out.items():
-            for e, v in zip(entries, getattr(self.fmu, f"get_{kind}")(names), strict=True):
+        for (kind, _), (names, entries, sizes) in self._out.items():
+            flat = getattr(self.fmu, f"get_{kind}")(names)
+            pos = 0
+            for e, size in zip(entries, sizes, strict=True):
+                v = np.asarray(flat[pos:pos + size]) if size else flat[pos]
+                pos += size or 1
                 v = e.scale * v + e.offset if kind == "real" else v
                 if e.index is None:
-                    out[e.signal][...] = v
+                    out[e.signal][...] = np.reshape(v, out[e.signal].shape)
                 else:
                     out[e.signal][e.index] = v
         for lk in self._published():

@@ -68,7 +68,33 @@ def bus_style(unit: str) -> str:
     return re.sub(r"([A-Za-z])(-?\d+)", r"\1^\2", text) or "1"
 
 
-def compare(fmu_unit: str, bus_unit: str, scaled: bool, to_fmu: bool = True) -> str | None:
+def same(a: str, b: str) -> bool:
+    """Whether two unit strings are the same unit algebraically (``N*m`` == ``m*N``).
+
+    Units this module cannot parse are compared as bus-style strings.
+    """
+    try:
+        fa, da = parse(a)
+        fb, db = parse(b)
+    except UnitParseError:
+        return bus_style(a) == bus_style(b)
+    return da == db and math.isclose(fa, fb, rel_tol=1e-12)
+
+
+def from_definition(definition) -> tuple[float, float, tuple[int, ...]] | None:
+    """(factor, offset, exponents of kg, m, s, A, K, rad) of an FMU ``<Unit>`` definition.
+
+    ``definition`` is a :class:`vortexhub.adapters.fmi_model.UnitDefinition` (SI value =
+    factor * value + offset); None if it uses mol or cd, which the bus units do not.
+    """
+    kg, m, s, a, k, mol, cd, rad = definition.exponents
+    if mol or cd:
+        return None
+    return definition.factor, definition.offset, (kg, m, s, a, k, rad)
+
+
+def compare(fmu_unit: str, bus_unit: str, scaled: bool, to_fmu: bool = True,
+            definition=None) -> str | None:
     """Why ``fmu_unit`` and ``bus_unit`` do not match (None if they do).
 
     Parameters
@@ -79,11 +105,19 @@ def compare(fmu_unit: str, bus_unit: str, scaled: bool, to_fmu: bool = True) -> 
         Whether the mapping gives an explicit scale or offset (then a pure factor is accepted).
     to_fmu : bool
         Direction of the mapping (input: ``fmu = scale bus + offset``; output:
-        ``bus = scale fmu + offset``), for the suggested scale.
+        ``bus = scale fmu + offset``), for the suggested scale and offset.
+    definition : UnitDefinition, optional
+        The FMU's own definition of ``fmu_unit`` (``<UnitDefinitions>``): its factor, offset
+        and base-unit exponents are used instead of parsing the symbol.
     """
+    fmu_def = from_definition(definition) if definition is not None else None
     try:
-        f_fmu, d_fmu = parse(fmu_unit)
         f_bus, d_bus = parse(bus_unit)
+        if fmu_def is None:
+            f_fmu, d_fmu = parse(fmu_unit)
+            o_fmu = 0.0
+        else:
+            f_fmu, o_fmu, d_fmu = fmu_def
     except UnitParseError:
         if bus_style(fmu_unit) == bus_style(bus_unit) or scaled:
             return None
@@ -91,7 +125,9 @@ def compare(fmu_unit: str, bus_unit: str, scaled: bool, to_fmu: bool = True) -> 
     if d_fmu != d_bus:
         return f"units are incompatible: FMU '{fmu_unit}', bus '{bus_unit}'"
     ratio = f_bus / f_fmu if to_fmu else f_fmu / f_bus
-    if not scaled and not math.isclose(ratio, 1.0, rel_tol=1e-12):
+    offset = -o_fmu / f_fmu if to_fmu else o_fmu / f_bus
+    if not scaled and (not math.isclose(ratio, 1.0, rel_tol=1e-12) or offset != 0.0):
+        give = f"scale: {ratio:.12g}" + (f", offset: {offset:.12g}" if offset else "")
         return (f"units differ by a factor: FMU '{fmu_unit}', bus '{bus_unit}' "
-                f"(give scale: {ratio:.12g})")
+                f"(give {give})")
     return None
