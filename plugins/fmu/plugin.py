@@ -10,7 +10,7 @@ Per tick (the bus's master algorithm; FMI co-simulation's set-inputs / do-step /
     do_step:     doStep(t_k, period * dt); a termination request -> Status.TERMINATE with the
                  FMU's message; an FMI error -> FMIError (the bus makes it PluginError with
                  the plugin, the method and the tick)
-    finalize:    terminate (unless the FMU failed fatally) and free, always
+    finalize:    terminate (not after an FMI error: FMI allows only free then) and free, always
 
 The spec follows the model description: inputs and outputs are the mapped variables; an output
 is feedthrough when ``<ModelStructure>`` lists a mapped input among its dependencies, or lists
@@ -22,6 +22,7 @@ figures, and ``restore()`` sets it back, also in a fresh run of the same scenari
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping
 from dataclasses import dataclass
 
@@ -49,6 +50,20 @@ def _kind(fmi_type: str) -> str:
     raise TypeError(f"FMU variables of type {fmi_type} cannot be mapped to the bus")
 
 
+def _keeps_failure(method):
+    """Remember an FMI error of ``method`` so that ``finalize`` does not call terminate."""
+
+    @functools.wraps(method)
+    def wrapper(self, *args, **kwargs):
+        try:
+            return method(self, *args, **kwargs)
+        except FMIError as exc:
+            self._failed = self._failed or exc
+            raise
+
+    return wrapper
+
+
 @dataclass(frozen=True)
 class _Link:
     var: str
@@ -69,7 +84,7 @@ class FMUPlugin(Plugin):
         super().__init__(name, config)
         self.fmu: FMU | None = None
         self._handles: list = []
-        self._fatal = False
+        self._failed: FMIError | None = None
         self._initialized = False
         self._track: list[tuple[float, float, float]] = []
         self._reported: list[tuple[float, list[float]]] = []
@@ -174,6 +189,7 @@ class FMUPlugin(Plugin):
             sizes.append(v.size if v.shape else 0)
         return {k: (tuple(n), e, z) for k, (n, e, z) in tables.items()}
 
+    @_keeps_failure
     def initialize(self, t_ns: int) -> None:
         """Set up the experiment, set the start values, initialise.
 
@@ -207,6 +223,7 @@ class FMUPlugin(Plugin):
                             "(true where the value is above it)")
         return v
 
+    @_keeps_failure
     def set_inputs(self, inputs: Mapping[str, np.ndarray]) -> None:
         """Convert the bus values and set them on the FMU."""
         for (kind, _), (names, entries, sizes) in self._in.items():
@@ -229,6 +246,7 @@ class FMUPlugin(Plugin):
             if not any(sizes):
                 self._now.update(zip(names, values, strict=True))
 
+    @_keeps_failure
     def get_outputs(self) -> dict[str, np.ndarray]:
         """Read the FMU outputs and convert them to bus values."""
         out = {k: v.copy() for k, v in self._held.items()}
@@ -250,17 +268,14 @@ class FMUPlugin(Plugin):
         self._held = out
         return out
 
+    @_keeps_failure
     def do_step(self, t_ns: int, dt_ns: int) -> Status | None:
         """One FMU step; TERMINATE with the FMU's message when it asks to stop."""
         track = self.config.step_response
         if track is not None:  # the inputs this step acts on (the final ones of tick k)
             self._track.append((t_ns / 1e9, self._now[track.setpoint],
                                 self._now[track.measurement]))
-        try:
-            result = self.fmu.do_step(t_ns / 1e9, dt_ns / 1e9)
-        except FMIError as exc:
-            self._fatal = exc.status >= 4
-            raise
+        result = self.fmu.do_step(t_ns / 1e9, dt_ns / 1e9)
         if result.terminate:
             self.message = (f"FMU '{self.fmu.name}' asked to terminate at t = "
                             f"{result.time:.9g} s: {result.message}")
@@ -311,14 +326,23 @@ class FMUPlugin(Plugin):
         return figures
 
     def finalize(self, reason: str) -> None:
-        """Terminate and free the FMU (always; after a fatal error only free)."""
+        """Terminate and free the FMU (always; after an FMI error only free).
+
+        FMI 2 and 3 allow only free (or reset) after a function returned an error, so a failed
+        FMU is not terminated: the root cause stays the plugin's error, not a later one of
+        ``fmiXTerminate``.
+        """
         if self.fmu is None:
             return
         try:
+            if self._failed is not None:
+                self.fmu.log.info("not calling terminate after %s (FMI: free only)",
+                                  self._failed.function)
+                self._handles = []
             for handle in self._handles:
                 self.fmu.free_state(handle)
             self._handles = []
-            if self._initialized and not self._fatal:
+            if self._initialized and self._failed is None:
                 self.fmu.terminate()
         finally:
             self.fmu.free()
