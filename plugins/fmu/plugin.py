@@ -81,6 +81,9 @@ class FMUPlugin(Plugin):
         return check_config(config)
 
     def __init__(self, name: str, config=None):
+        if config is None:  # `vortexhub plugins` builds a default instance to list signals
+            raise ValueError("its signals are the FMU variables that config maps; "
+                             "`vortexhub fmu-info PATH` lists an FMU's variables")
         super().__init__(name, config)
         self.fmu: FMU | None = None
         self._handles: list = []

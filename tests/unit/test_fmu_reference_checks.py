@@ -264,3 +264,9 @@ def test_fmu_info_command_prints_and_fails_cleanly(capsys, tmp_path):
         fmu_info(bad, None)
     assert exit_info.value.exit_code == 2
     assert capsys.readouterr().err.startswith(f"{bad}: cannot read the model description:")
+
+
+def test_a_default_instance_points_to_fmu_info():
+    # what `vortexhub plugins` prints for the fmu plugin (it builds a default instance)
+    with pytest.raises(ValueError, match="`vortexhub fmu-info PATH` lists an FMU's variables"):
+        FMUPlugin("fmu")
