@@ -42,7 +42,7 @@ def check(source: str | Path | Mapping, overrides: Sequence[str] = (), *,
 def run_scenario(scenario: Scenario, out: str | Path | None = None,
                  progress: Progress | None = None, runs_root: str | Path = "runs", *,
                  checkpoint_every: int | None = None,
-                 restart: str | Path | None = None) -> RunResult:
+                 restart: str | Path | None = None, force: bool = False) -> RunResult:
     """Run a validated scenario and write its run folder.
 
     Parameters
@@ -59,23 +59,26 @@ def run_scenario(scenario: Scenario, out: str | Path | None = None,
         Write ``checkpoint.pkl`` in the run folder every this many ticks.
     restart : path, optional
         Continue from this checkpoint file (of the same scenario).
+    force : bool
+        Write into a non-empty ``out`` (refused otherwise).
 
     Returns
     -------
     RunResult
     """
     sim = Simulation(scenario, out=out, runs_root=runs_root,
-                     checkpoint_every=checkpoint_every, restart=restart)
+                     checkpoint_every=checkpoint_every, restart=restart, force=force)
     return sim.run(progress)
 
 
 def run(source: str | Path | Mapping, overrides: Sequence[str] = (),
         out: str | Path | None = None, progress: Progress | None = None, *,
-        base_dir: str | Path | None = None) -> RunResult:
+        base_dir: str | Path | None = None, force: bool = False) -> RunResult:
     """Load, validate and run a scenario (the Python form of ``vortexhub run``).
 
-    ``source``, ``overrides`` and ``base_dir`` are those of :func:`check`; ``out`` and
-    ``progress`` those of :func:`run_scenario`. Raises ``ConfigError`` with every problem of
-    the scenario at once, before anything runs.
+    ``source``, ``overrides`` and ``base_dir`` are those of :func:`check`; ``out``,
+    ``progress`` and ``force`` those of :func:`run_scenario`. Raises ``ConfigError`` with
+    every problem of the scenario at once, before anything runs.
     """
-    return run_scenario(load_scenario(source, overrides, base_dir=base_dir), out, progress)
+    return run_scenario(load_scenario(source, overrides, base_dir=base_dir), out, progress,
+                        force=force)

@@ -45,6 +45,7 @@ from vortexhub.core.signals import RUN_CONFIG
 from vortexhub.rundir import (
     RunLog,
     RunResult,
+    check_out_dir,
     collect_figures,
     make_run_dir,
     summary_of,
@@ -119,6 +120,8 @@ class Simulation:
         Write ``checkpoint.pkl`` in the run folder every this many ticks (replaced each time).
     restart : path, optional
         A checkpoint file of the same scenario: the run continues from its tick.
+    force : bool
+        Write into ``out`` even when it is not empty (refused otherwise, before anything runs).
 
     Raises
     ------
@@ -130,7 +133,7 @@ class Simulation:
     def __init__(self, source: str | Path | Mapping | Scenario, overrides: Sequence[str] = (),
                  *, out: str | Path | None = None, runs_root: str | Path = "runs",
                  base_dir: str | Path | None = None, checkpoint_every: int | None = None,
-                 restart: str | Path | None = None):
+                 restart: str | Path | None = None, force: bool = False):
         if isinstance(source, Scenario):
             if overrides:
                 raise ValueError("overrides apply when loading; pass the file or mapping")
@@ -148,7 +151,9 @@ class Simulation:
             if cannot:
                 raise ConfigError([ConfigProblem(self.scenario.file, "checkpoints", p)
                                    for p in cannot])
-        self.out, self.runs_root = out, runs_root
+        if out is not None:
+            check_out_dir(out, force)  # refused now, before anything is set up
+        self.out, self.runs_root, self.force = out, runs_root, force
         self.checkpoint_every = checkpoint_every
         self.run_dir: Path | None = None
         self.result: RunResult | None = None
@@ -206,7 +211,8 @@ class Simulation:
             return self.run_dir
         self._wall0 = time.perf_counter()
         self._started = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
-        self.run_dir = make_run_dir(self.scenario.name, self.out, self.runs_root)
+        self.run_dir = make_run_dir(self.scenario.name, self.out, self.runs_root,
+                                    force=self.force)
         self.bus.run_dir = self.run_dir
         self._log = RunLog(self.run_dir)
         for line in scenario_warnings(self.scenario):
