@@ -93,6 +93,26 @@ def from_definition(definition) -> tuple[float, float, tuple[int, ...]] | None:
     return definition.factor, definition.offset, (kg, m, s, a, k, rad)
 
 
+def _fmu_side(unit: str, fmu_def) -> tuple[float, float, tuple[int, ...]]:
+    """(factor, offset, exponents) of an FMU unit: its definition, else its symbols.
+
+    Where both exist and differ only in the angle exponent (a tool that writes angles
+    without ``rad`` in the base unit), the symbols' dimension wins, so a ``rad`` input stays
+    an angle.
+    """
+    try:
+        parsed = parse(unit)
+    except UnitParseError:
+        if fmu_def is None:
+            raise
+        return fmu_def
+    if fmu_def is None:
+        return parsed[0], 0.0, parsed[1]
+    if fmu_def[2][:5] != parsed[1][:5]:
+        return fmu_def
+    return fmu_def[0], fmu_def[1], parsed[1]
+
+
 def compare(fmu_unit: str, bus_unit: str, scaled: bool, to_fmu: bool = True,
             definition=None) -> str | None:
     """Why ``fmu_unit`` and ``bus_unit`` do not match (None if they do).
@@ -113,11 +133,7 @@ def compare(fmu_unit: str, bus_unit: str, scaled: bool, to_fmu: bool = True,
     fmu_def = from_definition(definition) if definition is not None else None
     try:
         f_bus, d_bus = parse(bus_unit)
-        if fmu_def is None:
-            f_fmu, d_fmu = parse(fmu_unit)
-            o_fmu = 0.0
-        else:
-            f_fmu, o_fmu, d_fmu = fmu_def
+        f_fmu, o_fmu, d_fmu = _fmu_side(fmu_unit, fmu_def)
     except UnitParseError:
         if bus_style(fmu_unit) == bus_style(bus_unit) or scaled:
             return None

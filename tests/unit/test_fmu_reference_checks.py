@@ -54,6 +54,10 @@ def test_the_fmu_unit_definitions_give_factor_and_offset():
     assert units.compare("degC", "K", True, True, deg_c) is None
     assert units.compare("degC", "m", True, True, deg_c) == \
         "units are incompatible: FMU 'degC', bus 'm'"
+    # a tool that writes angles without rad in the base unit: the symbol keeps it an angle
+    deg = UnitDefinition("deg", 0.017453292519943295, 0.0, (0,) * 8)
+    assert units.compare("deg", "rad", False, True, deg) == \
+        "units differ by a factor: FMU 'deg', bus 'rad' (give scale: 57.2957795131)"
     inch = UnitDefinition("in", 0.0254, 0.0, (0, 1, 0, 0, 0, 0, 0, 0))  # not a known symbol
     assert units.compare("in", "mm", False, False, inch) == \
         "units differ by a factor: FMU 'in', bus 'mm' (give scale: 25.4)"
