@@ -249,11 +249,16 @@ def check_config(cfg: FMUConfig, dt: float | None = None,
                 problems.append(f"step_response.{key}: '{name}' is not a mapped input"
                                 f"{_suggest(name, list(cfg.inputs))}; mapped inputs: "
                                 f"{', '.join(cfg.inputs) or 'none'}")
+            elif name in info.variables and info.variables[name].shape:
+                problems.append(f"step_response.{key}: '{name}' is an array; give a scalar "
+                                "input")
     mapped = [*cfg.inputs, *cfg.outputs]
     for name in cfg.report:
         if name not in mapped:
             problems.append(f"report: '{name}' is not a mapped input or output"
                             f"{_suggest(name, mapped)}; mapped: {', '.join(mapped) or 'none'}")
+        elif name in info.variables and info.variables[name].shape:
+            problems.append(f"report: '{name}' is an array; report: takes scalar variables")
     written: dict[tuple[str, int | None], str] = {}
     published = [(n, e) for n, e in cfg.inputs.items() if e.function is not None and e.signal]
     for name, entry in [*cfg.outputs.items(), *published]:

@@ -231,9 +231,10 @@ class FMUPlugin(Plugin):
         """Convert the bus values and set them on the FMU."""
         for (kind, _), (names, entries, sizes) in self._in.items():
             values = []
-            for e, size in zip(entries, sizes, strict=True):
+            for name, e, size in zip(names, entries, sizes, strict=True):
                 if e.function is not None:
                     values.append(e.scale * float(e.function.value(self.fmu.time)) + e.offset)
+                    self._now[name] = values[-1]
                     continue
                 v = np.asarray(inputs[e.signal])
                 v = v[e.index] if e.index is not None else v
@@ -245,9 +246,8 @@ class FMUPlugin(Plugin):
                     values.extend(v.ravel().tolist())
                 else:
                     values.append(v.item())
+                    self._now[name] = values[-1]
             getattr(self.fmu, f"set_{kind}")(names, values)
-            if not any(sizes):
-                self._now.update(zip(names, values, strict=True))
 
     @_keeps_failure
     def get_outputs(self) -> dict[str, np.ndarray]:

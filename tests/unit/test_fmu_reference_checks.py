@@ -120,6 +120,12 @@ def test_arrays_are_mapped_whole_with_their_shape():
         "which is not supported: the FMU runs with its declared dimensions)",
         "start_values.A: 'A' has shape [3, 3]: expected 9 values, got 2",
         "start_values.x0: 'x0' is an array of shape [3]: give a list of 3 values (row-major)"]
+    assert _problems({"fmu": str(SS3), "inputs": {"u": "a/u"}, "outputs": {"y": "a/y"},
+                      "report": ["y"], "step_response": {"setpoint": "u",
+                                                         "measurement": "u"}}) == [
+        "step_response.setpoint: 'u' is an array; give a scalar input",
+        "step_response.measurement: 'u' is an array; give a scalar input",
+        "report: 'y' is an array; report: takes scalar variables"]
     spec = FMUPlugin("ss", {"fmu": str(SS3), "inputs": {"u": "a/u"},
                             "outputs": {"y": "a/y"}}).spec()
     assert spec.inputs[0].shape == (3,) and spec.outputs[0].shape == (3,)
