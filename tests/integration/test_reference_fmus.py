@@ -199,3 +199,60 @@ def test_clocks_is_refused_by_check():
     text = str(err.value)
     assert "has no co-simulation interface (it offers scheduled execution only)" in text
     assert "its clocks (inClock1, inClock2, inClock3, outClock) need a scheduling master" in text
+
+
+def _yaml(tmp_path, config: str) -> Path:
+    path = tmp_path / "ball.yaml"
+    path.write_text(f"""
+case: reference_ball
+run: {{name: reference_ball, dt: 0.01, steps: 100}}
+plugins:
+  log: {{use: "vortexhub.plugins.mcap.logger:McapLogger"}}
+  ball:
+    use: "vortexhub.plugins.fmu.plugin:FMUPlugin"
+    config:
+{config}
+""")
+    return path
+
+
+@needs_ref
+def test_a_scenario_with_a_reference_fmu_runs_from_yaml_with_start_values(tmp_path):
+    import fmpy
+
+    import vortexhub.replay
+    from vortexhub.runner import run
+
+    fmu = _path(3, "BouncingBall")
+    scenario = _yaml(tmp_path, f"""      fmu: {fmu}
+      start_values: {{h: 2.5, e: 0.6}}
+      step: 0.01
+      outputs: {{h: ball/h, v: ball/v}}""")
+    result = run(scenario, out=tmp_path / "run")
+    assert result.report.status == Status.OK and result.exit_code == 0
+    h = vortexhub.replay.open(tmp_path / "run" / "run.mcap")["ball/h"]
+    ref = fmpy.simulate_fmu(str(fmu), output_interval=0.01, stop_time=1.0,
+                            start_values={"h": 2.5, "e": 0.6}, output=["h"])
+    np.testing.assert_allclose(np.asarray(h.values, dtype=float), ref["h"], rtol=0, atol=1e-12)
+
+
+@needs_ref
+def test_check_lists_what_the_bus_cannot_carry_in_a_scenario(tmp_path):
+    from vortexhub.core.config import ConfigError, load_scenario
+
+    scenario = _yaml(tmp_path, f"""      fmu: {_path(2, "Feedthrough")}
+      fmi_version: 3
+      inputs: {{String_input: ft/s}}
+      start_values: {{Float64_continuous_output: 1.0}}""")
+    with pytest.raises(ConfigError) as info:
+        load_scenario(scenario)
+    (problem,) = info.value.problems
+    assert problem.path == "plugins.ball.config"
+    assert problem.message.split("\n    ") == [
+        f"fmi_version: 3 but {_path(2, 'Feedthrough')} is an FMI 2.0 FMU (fmi_version chooses "
+        "the variant of a shipped FMU; for a .fmu file leave it out or give the file's version)",
+        "inputs.String_input: 'String_input' is a String variable, which the bus does not carry "
+        "(Real/Float, Integer/Int/Enumeration and Boolean only); leave it unmapped",
+        "start_values.Float64_continuous_output: the start of 'Float64_continuous_output' "
+        "cannot be set (output, initial = calculated; only parameters, inputs and variables "
+        "with initial exact or approx)"]
