@@ -78,6 +78,8 @@ class SignalMap(StrictModel):
     optional: bool = Field(False, description="inputs: may stay unconnected")
     threshold: float | None = Field(None, description="Boolean inputs: true where the bus value "
                                     "> threshold (without it, only a bool signal may feed one)")
+    convert: bool = Field(False, description="convert between the FMU's unit and unit: "
+                          "(factor and offset from the FMU's unit definitions or the symbols)")
     feedthrough: bool | None = Field(None, description="outputs: override the model structure "
                                      "(whether the output depends on the inputs at the same "
                                      "instant)")
@@ -140,6 +142,7 @@ class FMUConfig(StrictModel):
 
     _path: Path | None = PrivateAttr(None)
     _info: ModelInfo | None = PrivateAttr(None)
+    _conversions: dict = PrivateAttr(default_factory=dict)
 
     @model_validator(mode="after")
     def _check(self, info: ValidationInfo) -> FMUConfig:
@@ -152,6 +155,14 @@ class FMUConfig(StrictModel):
         if problems:
             raise ValueError("\n    ".join(problems))
         return self
+
+    def scale_offset(self, key: str, name: str) -> tuple[float, float]:
+        """(scale, offset) of ``inputs``/``outputs`` entry ``name``: given, or from ``convert``."""
+        hit = self._conversions.get((key, name))
+        if hit is not None:
+            return hit
+        entry = getattr(self, key)[name]
+        return entry.scale, entry.offset
 
     def all_start_values(self) -> dict[str, Any]:
         """``parameters`` and ``start_values`` together (a name in both: ``start_values``)."""
@@ -180,6 +191,23 @@ class FMUConfig(StrictModel):
                 md = read_model_description(str(self.path), validate=True)
             self._info = model_info(md, self.fmu)
         return self._info
+
+
+def _convert(cfg: FMUConfig, info: ModelInfo, key: str, name: str, entry: SignalMap,
+             to_fmu: bool) -> str | None:
+    """Compute the ``convert: true`` conversion of one entry; why not, if it cannot be."""
+    var = info.variables[name]
+    if entry.scaled:
+        return "convert: computes scale and offset; give one or the other"
+    if not entry.unit or not var.unit:
+        return ("convert: needs unit: here and a declared unit on the FMU variable "
+                f"('{name}' has {var.unit or 'none'})")
+    try:
+        cfg._conversions[(key, name)] = units.conversion(
+            var.unit, entry.unit, to_fmu, info.unit_definitions.get(var.unit))
+    except ValueError as exc:
+        return str(exc)
+    return None
 
 
 def _suggest(name: str, choices: list[str]) -> str:
@@ -227,10 +255,14 @@ def check_config(cfg: FMUConfig, dt: float | None = None,
             if why:
                 problems.append(f"{key}.{name}: {why}")
                 continue
-            if var.type not in REAL_TYPES and (entry.scaled or entry.unit):
+            if var.type not in REAL_TYPES and (entry.scaled or entry.unit or entry.convert):
                 problems.append(f"{key}.{name}: scale/offset/unit apply to real variables only "
                                 f"('{name}' is {var.type})")
-            if var.unit and entry.unit:
+            elif entry.convert:
+                why = _convert(cfg, info, key, name, entry, to_fmu)
+                if why:
+                    problems.append(f"{key}.{name}: {why}")
+            elif var.unit and entry.unit:
                 why = units.compare(var.unit, entry.unit, entry.scaled, to_fmu,
                                     info.unit_definitions.get(var.unit))
                 if why:

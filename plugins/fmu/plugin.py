@@ -176,21 +176,23 @@ class FMUPlugin(Plugin):
         self.fmu = FMU(path, cfg.instance_name or self.name, logger=ctx.log.getChild("fmu"),
                        logging_on=cfg.logging_on)
         info = self.fmu.info
-        self._in = self._tables(cfg.inputs, info)
-        self._out = self._tables(cfg.outputs, info)
+        self._in = self._tables(cfg.inputs, info, cfg, "inputs")
+        self._out = self._tables(cfg.outputs, info, cfg, "outputs")
         self._held = {s.name: s.start_value() for s in self.spec().outputs}
 
     @staticmethod
-    def _tables(links: Mapping[str, SignalMap], info) -> dict[tuple[str, str], tuple]:
-        """Per (kind, FMI type): (names, map entries, sizes), in one FMI call each."""
-        tables: dict[tuple[str, str], tuple[list, list, list]] = {}
+    def _tables(links: Mapping[str, SignalMap], info, cfg, key) -> dict[tuple[str, str], tuple]:
+        """Per (kind, FMI type): (names, (entry, size, scale, offset) rows), one FMI call each.
+
+        ``size`` is 0 for a scalar; scale and offset are the entry's or from ``convert:``.
+        """
+        tables: dict[tuple[str, str], tuple[list, list]] = {}
         for var, entry in links.items():
             v = info.variables[var]
-            names, entries, sizes = tables.setdefault((_kind(v.type), v.type), ([], [], []))
+            names, rows = tables.setdefault((_kind(v.type), v.type), ([], []))
             names.append(var)
-            entries.append(entry)
-            sizes.append(v.size if v.shape else 0)
-        return {k: (tuple(n), e, z) for k, (n, e, z) in tables.items()}
+            rows.append((entry, v.size if v.shape else 0, *cfg.scale_offset(key, var)))
+        return {k: (tuple(n), r) for k, (n, r) in tables.items()}
 
     @_keeps_failure
     def initialize(self, t_ns: int) -> None:
@@ -229,17 +231,17 @@ class FMUPlugin(Plugin):
     @_keeps_failure
     def set_inputs(self, inputs: Mapping[str, np.ndarray]) -> None:
         """Convert the bus values and set them on the FMU."""
-        for (kind, _), (names, entries, sizes) in self._in.items():
+        for (kind, _), (names, rows) in self._in.items():
             values = []
-            for name, e, size in zip(names, entries, sizes, strict=True):
+            for name, (e, size, scale, offset) in zip(names, rows, strict=True):
                 if e.function is not None:
-                    values.append(e.scale * float(e.function.value(self.fmu.time)) + e.offset)
+                    values.append(scale * float(e.function.value(self.fmu.time)) + offset)
                     self._now[name] = values[-1]
                     continue
                 v = np.asarray(inputs[e.signal])
                 v = v[e.index] if e.index is not None else v
                 if kind == "real":
-                    v = e.scale * v.astype(float) + e.offset
+                    v = scale * v.astype(float) + offset
                 elif kind == "boolean":
                     v = self._boolean(e, v)
                 if size:
@@ -255,13 +257,13 @@ class FMUPlugin(Plugin):
         out = {k: v.copy() for k, v in self._held.items()}
         if self.config.report:
             self._record()
-        for (kind, _), (names, entries, sizes) in self._out.items():
+        for (kind, _), (names, rows) in self._out.items():
             flat = getattr(self.fmu, f"get_{kind}")(names)
             pos = 0
-            for e, size in zip(entries, sizes, strict=True):
+            for e, size, scale, offset in rows:
                 v = np.asarray(flat[pos:pos + size]) if size else flat[pos]
                 pos += size or 1
-                v = e.scale * v + e.offset if kind == "real" else v
+                v = scale * v + offset if kind == "real" else v
                 if e.index is None:
                     out[e.signal][...] = np.reshape(v, out[e.signal].shape)
                 else:

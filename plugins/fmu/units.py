@@ -113,6 +113,30 @@ def _fmu_side(unit: str, fmu_def) -> tuple[float, float, tuple[int, ...]]:
     return fmu_def[0], fmu_def[1], parsed[1]
 
 
+def conversion(fmu_unit: str, bus_unit: str, to_fmu: bool,
+               definition=None) -> tuple[float, float]:
+    """(scale, offset) from ``bus_unit`` to ``fmu_unit`` (``to_fmu``) or back.
+
+    Input: ``fmu = scale * bus + offset``; output: ``bus = scale * fmu + offset``. The FMU
+    side uses its unit definition (factor and offset to SI) where given, else the symbols.
+
+    Raises
+    ------
+    UnitParseError
+        If a unit cannot be read.
+    ValueError
+        If the dimensions differ.
+    """
+    f_bus, d_bus = parse(bus_unit)
+    f_fmu, o_fmu, d_fmu = _fmu_side(fmu_unit, from_definition(definition)
+                                    if definition is not None else None)
+    if d_fmu != d_bus:
+        raise ValueError(f"units are incompatible: FMU '{fmu_unit}', bus '{bus_unit}'")
+    if to_fmu:
+        return f_bus / f_fmu, -o_fmu / f_fmu
+    return f_fmu / f_bus, o_fmu / f_bus
+
+
 def compare(fmu_unit: str, bus_unit: str, scaled: bool, to_fmu: bool = True,
             definition=None) -> str | None:
     """Why ``fmu_unit`` and ``bus_unit`` do not match (None if they do).

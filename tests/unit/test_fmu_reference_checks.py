@@ -63,6 +63,47 @@ def test_the_fmu_unit_definitions_give_factor_and_offset():
         "units differ by a factor: FMU 'in', bus 'mm' (give scale: 25.4)"
 
 
+def test_conversion_from_the_unit_definitions():
+    deg_c = UnitDefinition("degC", 1.0, 273.15, (0, 0, 0, 0, 1, 0, 0, 0))
+    assert units.conversion("degC", "K", True, deg_c) == (1.0, -273.15)  # fmu = bus - 273.15
+    assert units.conversion("degC", "K", False, deg_c) == (1.0, 273.15)  # bus = fmu + 273.15
+    assert units.conversion("m", "mm", False) == pytest.approx((1000.0, 0.0), rel=1e-15)
+    with pytest.raises(ValueError, match="units are incompatible: FMU 'degC', bus 'm'"):
+        units.conversion("degC", "m", True, deg_c)
+
+
+@needs_ref
+def test_convert_applies_the_conversion_on_the_bus():
+    def heights(entry):
+        class Tape(Plugin):
+            def spec(self):
+                return PluginSpec(inputs=[Signal("ball/h", entry.get("unit", "m"))])
+
+            def initialize(self, t_ns):
+                self.rows = []
+
+            def set_inputs(self, values):
+                self.rows.append(float(values["ball/h"]))
+
+        tape = Tape("tape")
+        ball = FMUPlugin("ball", {"fmu": str(BALL3), "step": 0.01,
+                                  "outputs": {"h": {"signal": "ball/h", **entry}}})
+        assert Bus([ball, tape], 10_000_000, 50).run().status == Status.OK
+        return np.array(tape.rows)
+
+    metres = heights({})
+    np.testing.assert_array_equal(heights({"unit": "ft", "convert": True}),
+                                  (1.0 / 0.3048) * metres)  # bus = (factor_m / factor_ft) h
+    assert _problems({"fmu": str(BALL3), "outputs": {
+        "h": {"signal": "b/h", "unit": "s", "convert": True},
+        "v": {"signal": "b/v", "unit": "m/s", "convert": True, "scale": 2.0},
+        "h_ft": {"signal": "b/f", "convert": True}}}) == [
+        "outputs.h: units are incompatible: FMU 'm', bus 's'",
+        "outputs.v: convert: computes scale and offset; give one or the other",
+        "outputs.h_ft: convert: needs unit: here and a declared unit on the FMU variable "
+        "('h_ft' has m)"]
+
+
 # ---------------------------------------------------------------------------- check
 @needs_ref
 def test_fmi_version_beside_a_fmu_path_is_checked():
