@@ -16,7 +16,7 @@ from vortexhub.adapters.fmi_model import BUS_TYPES, INTEGER_TYPES, REAL_TYPES, M
 
 def version(cfg: Any, info: ModelInfo, shipped: tuple | dict) -> list[str]:
     """``fmi_version`` given beside a ``.fmu`` path must be the FMU's own version."""
-    if cfg.fmu in shipped or "fmi_version" not in cfg.model_fields_set:
+    if cfg.fmu in shipped or cfg.fmi_version is None:
         return []
     if cfg.fmi_version == info.fmi_version:
         return []

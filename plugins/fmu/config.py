@@ -124,7 +124,9 @@ class FMUConfig(StrictModel):
     """Config of one FMU on the bus (see the module docstring for an example)."""
 
     fmu: str = Field(description="path of a .fmu, or a shipped FMU: " + ", ".join(SHIPPED))
-    fmi_version: Literal[2, 3] = Field(2, description="shipped FMUs: which FMI version")
+    fmi_version: Literal[2, 3] | None = Field(
+        None, description="shipped FMUs: which FMI version (default 2); beside a .fmu path it "
+        "must be the file's version")
     inputs: dict[str, SignalMap] = Field(default_factory=dict)
     outputs: dict[str, SignalMap] = Field(default_factory=dict)
     parameters: dict[str, StartValue] = Field(default_factory=dict, description="start values "
@@ -156,6 +158,11 @@ class FMUConfig(StrictModel):
             raise ValueError("\n    ".join(problems))
         return self
 
+    @property
+    def shipped_version(self) -> int:
+        """The FMI version of a shipped FMU to build (``fmi_version``, default 2)."""
+        return self.fmi_version or 2
+
     def scale_offset(self, key: str, name: str) -> tuple[float, float]:
         """(scale, offset) of ``inputs``/``outputs`` entry ``name``: given, or from ``convert``."""
         hit = self._conversions.get((key, name))
@@ -184,7 +191,7 @@ class FMUConfig(StrictModel):
                 buf = io.BytesIO()
                 with zipfile.ZipFile(buf, "w") as zf:
                     zf.writestr("modelDescription.xml",
-                                model_description_text(self.fmu, self.fmi_version))
+                                model_description_text(self.fmu, self.shipped_version))
                 buf.seek(0)
                 md = read_model_description(buf, validate=True)
             else:

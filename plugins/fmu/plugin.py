@@ -172,7 +172,7 @@ class FMUPlugin(Plugin):
                             "it steps every %g s here (period %d x dt %g s); give `step:` to "
                             "confirm the step, or set the period", cfg.fmu, default,
                             self.step_ns / 1e9, ctx.period, ctx.dt_ns / 1e9)
-        path = resolve_fmu(cfg.fmu, cfg.fmi_version) if cfg.path is None else cfg.path
+        path = resolve_fmu(cfg.fmu, cfg.shipped_version) if cfg.path is None else cfg.path
         self.fmu = FMU(path, cfg.instance_name or self.name, logger=ctx.log.getChild("fmu"),
                        logging_on=cfg.logging_on)
         info = self.fmu.info

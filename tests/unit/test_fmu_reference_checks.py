@@ -111,6 +111,9 @@ def test_fmi_version_beside_a_fmu_path_is_checked():
         f"fmi_version: 3 but {FT2} is an FMI 2.0 FMU (fmi_version chooses the variant of a "
         "shipped FMU; for a .fmu file leave it out or give the file's version)"]
     FMUConfig.model_validate({"fmu": str(FT2), "fmi_version": 2})  # the file's own: accepted
+    # the resolved config (summary.json, checkpoints) validates again for an FMI 3 file
+    dumped = FMUConfig.model_validate({"fmu": str(FT3)}).model_dump(mode="json")
+    assert dumped["fmi_version"] is None and FMUConfig.model_validate(dumped).fmu == str(FT3)
 
 
 @needs_ref
