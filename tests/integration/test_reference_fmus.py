@@ -99,6 +99,12 @@ class Source(Plugin):
     def do_step(self, t_ns, dt_ns):
         self.k += 1
 
+    def checkpoint(self):
+        return self.k
+
+    def restore(self, state):
+        self.k = state
+
 
 class Tape(Plugin):
     """Records the given signals at every tick."""
@@ -119,6 +125,12 @@ class Tape(Plugin):
     def get_outputs(self):
         self.rows.append(self.now)
         return {}
+
+    def checkpoint(self):
+        return None
+
+    def restore(self, state):
+        pass
 
 
 def _path(version: int, name: str) -> Path:
@@ -256,3 +268,26 @@ def test_check_lists_what_the_bus_cannot_carry_in_a_scenario(tmp_path):
         "start_values.Float64_continuous_output: the start of 'Float64_continuous_output' "
         "cannot be set (output, initial = calculated; only parameters, inputs and variables "
         "with initial exact or approx)"]
+
+
+@needs_ref
+def test_checkpoint_step_restore_step_with_array_variables():
+    inputs = CASES[3, "StateSpace"][3]
+    fmu = FMUPlugin("ss", {"fmu": str(_path(3, "StateSpace")), "start_values": {
+        "x0": [1.0, -1.0, 0.5]}, "inputs": {"u": "src/u"}, "outputs": {"y": "ref/y"}})
+    tape = Tape("tape", [Signal("ref/y", "1", (3,))])
+    bus = Bus([Source("src", inputs, {"u": (3,)}), fmu, tape], 100_000_000, 40)
+    bus.build()
+    bus.start()
+    for _ in range(10):
+        bus.step()
+    saved = bus.checkpoint()
+    for _ in range(10):
+        bus.step()
+    first = [row["ref/y"].tolist() for row in tape.rows[-10:]]
+    bus.restore(saved)
+    for _ in range(10):
+        bus.step()
+    assert [row["ref/y"].tolist() for row in tape.rows[-10:]] == first
+    assert first[0] != first[-1]  # the state moved
+    bus.finalize("completed")
