@@ -277,17 +277,17 @@ def test_checkpoint_step_restore_step_with_array_variables():
         "x0": [1.0, -1.0, 0.5]}, "inputs": {"u": "src/u"}, "outputs": {"y": "ref/y"}})
     tape = Tape("tape", [Signal("ref/y", "1", (3,))])
     bus = Bus([Source("src", inputs, {"u": (3,)}), fmu, tape], 100_000_000, 40)
+    def ten_ticks():
+        for _ in range(10):
+            bus.step()
+        return [row["ref/y"].tolist() for row in tape.rows[-10:]]
+
     bus.build()
     bus.start()
-    for _ in range(10):
-        bus.step()
+    ten_ticks()
     saved = bus.checkpoint()
-    for _ in range(10):
-        bus.step()
-    first = [row["ref/y"].tolist() for row in tape.rows[-10:]]
+    first = ten_ticks()
     bus.restore(saved)
-    for _ in range(10):
-        bus.step()
-    assert [row["ref/y"].tolist() for row in tape.rows[-10:]] == first
+    assert ten_ticks() == first
     assert first[0] != first[-1]  # the state moved
     bus.finalize("completed")
