@@ -7,15 +7,18 @@ plugins:
     period: 2                       # the FMU's step is period * run.dt
     config:
       fmu: pid                      # a .fmu path (relative to the scenario) or a shipped name
-      fmi_version: 3                # shipped FMUs only: build the FMI 2 or FMI 3 variant
+      fmi_version: 3                # shipped FMUs: the FMI 2 or 3 variant; with a path: checked
       inputs:                       # FMU input <- bus signal
         measurement: {signal: vehicle/euler, index: 1, unit: rad}
         setpoint: ctrl/pitch_target # shorthand for {signal: ctrl/pitch_target}
         # or a time function, also published as a bus signal:
         # setpoint: {function: {type: step, t_step: 1.0, after: 5deg}, signal: ctrl/pitch_target}
+        enable: {signal: ctrl/engage, threshold: 0.5}    # a Boolean input from a float signal
       outputs:                      # FMU output -> bus signal
         u: {signal: vehicle/tilt/elevator, unit: rad, scale: -1.0}
+        # y: {signal: plant/y, unit: ft, convert: true, feedthrough: false}
       parameters: {kp: 2.0, ki: 0.5}
+      start_values: {u_start: 0.1}  # any variable whose start may be set (states, arrays too)
       step: 0.02                    # optional: checked against period * dt
       tolerance: 1.0e-8             # optional: passed to the FMU's experiment
       step_response: {setpoint: setpoint, measurement: measurement}   # optional summary figures
@@ -25,7 +28,9 @@ plugins:
 Conversions: an input gets ``fmu = scale * bus + offset``, an output gives
 ``bus = scale * fmu + offset``. Where the model description declares a unit, the bus unit
 (``unit:``, default: the FMU's unit written in bus style) must have the same dimension, and the
-same scale unless ``scale``/``offset`` is given.
+same scale unless ``scale``/``offset`` is given (or ``convert: true`` computes them, from the
+FMU's unit definitions where it has them). An FMI 3 array variable maps to a whole bus signal of
+its shape. :mod:`vortexhub.plugins.fmu.checks` holds the checks beyond names and units.
 
 :func:`check_config` reads the model description (for a shipped FMU, its template: no compiler
 needed) and lists every problem at once, with the FMU's actual names suggested; the pydantic
