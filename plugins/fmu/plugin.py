@@ -3,8 +3,8 @@
 Per tick (the bus's master algorithm; FMI co-simulation's set-inputs / do-step / get-outputs)::
 
     setup:       build a shipped FMU if needed; instantiate; check step == period * dt
-    initialize:  setupExperiment(t0, tolerance) -> enterInitializationMode -> parameters
-                 -> exitInitializationMode
+    initialize:  setupExperiment(t0, tolerance) -> start values (initial approx)
+                 -> enterInitializationMode -> the other start values -> exitInitializationMode
     set_inputs:  fmu_input = scale * bus[index] + offset        (set on the FMU at once)
     get_outputs: bus[index] = scale * fmu_output + offset       (no time advance)
     do_step:     doStep(t_k, period * dt); a termination request -> Status.TERMINATE with the
@@ -12,10 +12,11 @@ Per tick (the bus's master algorithm; FMI co-simulation's set-inputs / do-step /
                  the plugin, the method and the tick)
     finalize:    terminate (not after an FMI error: FMI allows only free then) and free, always
 
-The spec follows the model description: inputs and outputs are the mapped variables; an output
-is feedthrough when ``<ModelStructure>`` lists a mapped input among its dependencies, or lists
-no dependencies at all (conservative). ``checkpoint()`` returns the serialized FMU state when the
-FMU can serialize it (else a state handle kept until finalize, valid in this process only; no
+The spec follows the model description: inputs and outputs are the mapped variables (an FMI 3
+array with its own shape); an output is feedthrough when ``<ModelStructure>`` lists a mapped
+input among its dependencies, or lists no dependencies at all (conservative), unless its map
+says ``feedthrough:``. ``checkpoint()`` returns the serialized FMU state when the FMU can
+serialize it (else a state handle kept until finalize, valid in this process only; no
 ``canGetAndSetFMUstate``: NotImplementedError) with the held outputs and the samples of the
 figures, and ``restore()`` sets it back, also in a fresh run of the same scenario.
 """
