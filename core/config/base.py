@@ -6,6 +6,11 @@ from :class:`StrictModel`, so that all of them read and fail alike:
 - unknown keys are errors (``extra="forbid"``), reported by
   :func:`vortexhub.core.config.errors.problems_from_validation_error` as
   ``unknown key (did you mean 'x'?)``;
+- every float is finite (``allow_inf_nan=False``): ``.nan``, ``.inf`` and ``-.inf`` are refused
+  in every ``float`` field, also inside tuples, lists and mappings (``v_N: [.nan, 0, 0]``
+  -> ``engine.state.v_N[0]: expected a finite number (got nan)``). A field that means
+  "unbounded" says so with ``None``, never with ``inf``; a model that really needs a
+  non-finite float must set ``allow_inf_nan=True`` on that field and document it;
 - a value assigned after construction is validated again (``validate_assignment=True``);
 - a field with an alias (``from`` of a connection, ``value`` of a constant time function) may
   also be given by its Python name (``populate_by_name=True``).
@@ -13,19 +18,45 @@ from :class:`StrictModel`, so that all of them read and fail alike:
 :class:`FrozenStrictModel` adds ``frozen=True`` for values that are shared and must not change
 once built (the time functions of ``vortexhub.core.kinematics.timefunc``, which cache compiled
 closures); assigning to one raises.
+
+:data:`FiniteFloat` is the same finite rule as a type, for a model that is not a
+:class:`StrictModel` or a value typed ``Any`` that is checked by hand (:func:`check_finite`).
 """
 
 from __future__ import annotations
 
-from pydantic import BaseModel, ConfigDict
+import math
+from typing import Annotated, Any
 
-__all__ = ["FrozenStrictModel", "StrictModel"]
+from pydantic import BaseModel, ConfigDict, Field
+
+__all__ = ["FiniteFloat", "FrozenStrictModel", "StrictModel", "check_finite"]
+
+FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+"""A float that is not NaN or an infinity."""
+
+
+def check_finite(value: Any, what: str = "value") -> Any:
+    """Raise ``ValueError`` if ``value`` is, or holds (lists, tuples, mappings), a non-finite
+    float; return ``value`` unchanged otherwise."""
+    stack = [(value, "")]
+    while stack:
+        item, where = stack.pop()
+        if isinstance(item, float) and not math.isfinite(item):
+            raise ValueError(f"expected finite numbers (got {item} at {what}{where})")
+        if isinstance(item, list | tuple):
+            stack.extend((v, f"{where}[{i}]") for i, v in enumerate(item))
+        elif isinstance(item, dict):
+            stack.extend((v, f"{where}.{k}") for k, v in item.items())
+    return value
 
 
 class StrictModel(BaseModel):
-    """Base of every config model: unknown keys are errors, values are re-checked on change."""
+    """Base of every config model: unknown keys are errors, floats finite, values re-checked
+    on change."""
 
-    model_config = ConfigDict(extra="forbid", validate_assignment=True, populate_by_name=True)
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, populate_by_name=True,
+                              allow_inf_nan=False)
 
 
 class FrozenStrictModel(StrictModel):

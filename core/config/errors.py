@@ -142,6 +142,38 @@ def _models(annotation: object) -> list[type]:
     return [m for arg in get_args(annotation) for m in _models(arg)]
 
 
+def _tuple_words(model: type | None, loc: Sequence[str | int]) -> str:
+    """``3 numbers`` (or ``a list of 3 lists of 3 numbers``) for the fixed-length tuple field
+    reached by ``loc`` in ``model``; ``a list of the right length`` if it cannot be found."""
+    annotation: object = model
+    for part in loc:
+        annotation = _step(annotation, part) if annotation is not None else None
+    words = _type_words(annotation, plural=False) if annotation is not None else None
+    return words or "a list of the right length"
+
+
+def _type_words(annotation: object, plural: bool) -> str | None:
+    """Words for a float, an int or a fixed-length tuple of them (``3 numbers``)."""
+    if annotation is float:
+        return "numbers" if plural else "a number"
+    if annotation is int:
+        return "integers" if plural else "an integer"
+    origin, args = get_origin(annotation), get_args(annotation)
+    if origin is tuple and args and Ellipsis not in args:
+        inner = _type_words(args[0], plural=True) if len(set(args)) == 1 else None
+        if inner is None:
+            return f"a list of {len(args)} items"
+        return f"lists of {len(args)} {inner}" if plural else (
+            f"{len(args)} {inner}" if inner in ("numbers", "integers")
+            else f"a list of {len(args)} {inner}")
+    for arg in args:  # Vec3 | None, Annotated[...]
+        if arg is not type(None):
+            found = _type_words(arg, plural)
+            if found is not None:
+                return found
+    return None
+
+
 def describe_error(error: dict, model: type | None = None) -> str:
     """Translate one pydantic error dict into "what was expected" words."""
     kind = error["type"]
@@ -152,7 +184,15 @@ def describe_error(error: dict, model: type | None = None) -> str:
         known = _known_keys(model, loc[:-1]) if model is not None else []
         return f"unknown key{did_you_mean(str(loc[-1]), known) if loc else ''}"
     if kind == "missing":
+        if isinstance(got, list | tuple):  # a fixed-length list (Vec3) given too few items
+            return f"expected {_tuple_words(model, loc)} (got {len(got)}: {_short(got)})"
         return "required key is missing"
+    if kind == "too_long" and ctx.get("field_type") == "Tuple" and isinstance(got, list | tuple):
+        return f"expected {_tuple_words(model, loc)} (got {len(got)}: {_short(got)})"
+    if kind == "finite_number":
+        return f"expected a finite number (got {_short(got)})"
+    if kind == "int_parsing_size":
+        return f"expected an integer of at most 64 bits (got {_short(got)})"
     bounds = {"greater_than": ">", "greater_than_equal": ">=", "less_than": "<",
               "less_than_equal": "<="}
     if kind in bounds:
@@ -222,6 +262,8 @@ def _merge_expected(first: str, second: str) -> str | None:
     list (got x)``; None if the two are not of that form."""
     if not (first.startswith("expected ") and second.startswith("expected ")):
         return None
+    if first == second:  # two missing items of one fixed-length list: said once
+        return first
     head1, sep1, got1 = first.rpartition(" (got ")
     head2, sep2, got2 = second.rpartition(" (got ")
     if not (sep1 and sep2 and got1 == got2):

@@ -25,19 +25,45 @@ from typing import Any, Literal
 
 from pydantic import Field, field_validator, model_validator
 
-from vortexhub.core.config.base import StrictModel
+from vortexhub.core.config.base import StrictModel, check_finite
 
 __all__ = [
+    "MAX_NAME",
+    "MAX_TIME_NS",
     "ConnectionSettings",
     "PluginSettings",
     "RunSettings",
     "ScenarioSettings",
     "StrictModel",
+    "folder_stem_problem",
 ]
 
 OnError = Literal["abort", "disable", "ignore"]
 
 _PLUGIN_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_\-]*$")
+
+#: Longest run name (the run folder is ``<name>-<UTC stamp>``, 20 characters more).
+MAX_NAME = 100
+_STEM = re.compile(r"^\w[\w.+\-]*$")  # letters and digits of any script, _ . + -
+
+#: Longest run [ns]: the bus counts time in int64 nanoseconds (about 292 years).
+MAX_TIME_NS = 2**63 - 1
+
+
+def folder_stem_problem(name: str) -> str | None:
+    """Why ``name`` cannot be the stem of a run folder (``runs/<name>-<UTC stamp>/``), or
+    ``None``: a plain folder name of at most :data:`MAX_NAME` characters, letters, digits and
+    ``_ . + -``, starting with a letter, a digit or ``_`` (so never ``..``, a path or hidden)."""
+    if "/" in name or "\\" in name or name in (".", "..") or name.startswith("~"):
+        return (f"must be a plain folder name, not a path (got {name[:60]!r}): the run folder "
+                "is runs/<name>-<UTC stamp>/; give --out DIR to put it elsewhere")
+    if len(name) > MAX_NAME:
+        return (f"must be at most {MAX_NAME} characters, the stem of the run folder "
+                f"(got {len(name)})")
+    if not _STEM.match(name):
+        return ("must be a folder name of letters, digits and _ . + - (no spaces), starting "
+                f"with a letter, a digit or _ (got {name[:60]!r})")
+    return None
 
 
 #: Where the output rates that ``run.output`` used to hold live now.
@@ -52,13 +78,15 @@ class RunSettings(StrictModel):
     Parameters
     ----------
     name : str, optional
-        Run name, the stem of the run folder ``runs/<name>-<UTC stamp>/`` (default: the case).
+        Run name, the stem of the run folder ``runs/<name>-<UTC stamp>/`` (default: the case):
+        a plain folder name (:func:`folder_stem_problem`), never a path.
     dt : float
-        Base time step [s], > 0.
+        Base time step [s], >= 1 ns and finite.
     t_end : float, optional
         Simulated duration [s], > 0; give exactly one of ``t_end`` and ``steps``.
     steps : int, optional
-        Number of base ticks, >= 1.
+        Number of base ticks, >= 1; the run's duration ``steps * dt`` fits the bus's int64
+        nanoseconds (:data:`MAX_TIME_NS`, about 292 years).
 
     Output rates are not run settings: the particle field's is ``engine.particles_every``, the
     VTK files' the ``vtk`` plugin's ``config.every`` (a leftover ``output:`` key is refused
@@ -77,11 +105,30 @@ class RunSettings(StrictModel):
             raise ValueError(OUTPUT_MOVED)
         return data
 
+    @field_validator("name")
+    @classmethod
+    def _folder_stem(cls, value: str | None) -> str | None:
+        why = None if value is None else folder_stem_problem(value)
+        if why:
+            raise ValueError(why)
+        return value
+
     @field_validator("dt", "t_end")
     @classmethod
     def _finite(cls, value: float | None) -> float | None:
         if value is not None and not math.isfinite(value):
             raise ValueError(f"must be a finite number (got {value})")
+        if value is not None and value * 1e9 > MAX_TIME_NS:
+            raise ValueError(f"must be at most {MAX_TIME_NS / 1e9:.3g} s, the bus's time range "
+                             f"(int64 ns, about 292 years; got {value:g})")
+        return value
+
+    @field_validator("steps")
+    @classmethod
+    def _countable(cls, value: int | None) -> int | None:
+        if value is not None and value > MAX_TIME_NS:
+            raise ValueError(f"must be at most {MAX_TIME_NS:.3g}, the bus's time range in 1 ns "
+                             f"ticks (int64 ns, about 292 years; got {value:.3g})")
         return value
 
     @field_validator("dt")
@@ -96,6 +143,9 @@ class RunSettings(StrictModel):
         if (self.t_end is None) == (self.steps is None):
             given = "both" if self.steps is not None else "neither"
             raise ValueError(f"give exactly one of t_end [s] or steps (got {given})")
+        if self.n_steps * self.dt_ns > MAX_TIME_NS:
+            raise ValueError(f"{self.n_steps:g} steps of {self.dt:g} s last longer than the bus's "
+                             f"time range ({MAX_TIME_NS / 1e9:.3g} s: int64 ns, about 292 years)")
         return self
 
     @property
@@ -162,6 +212,11 @@ class ConnectionSettings(StrictModel):
     to: str = Field(min_length=1)
     delay: int = Field(0, ge=0)
     start: float | list[Any] | None = None
+
+    @field_validator("start")
+    @classmethod
+    def _finite_start(cls, value: Any) -> Any:
+        return check_finite(value, "start")
 
 
 class ScenarioSettings(StrictModel):

@@ -5,6 +5,12 @@ repeated key silently replaces the first; all three are traps in a config file, 
 :class:`ScenarioLoader` reads ``1e-3`` as a float, only ``true``/``false`` as booleans, and
 records every duplicate key with its line.
 
+Hostile input is refused with one problem naming the file (and the line and column where
+there is one): bytes that are not UTF-8 (``not UTF-8 text: byte 0xe9 at line 2, column 9``),
+control characters, files over :data:`MAX_BYTES`, nesting deeper than :data:`MAX_DEPTH`, and
+every anchor and alias (``&a``/``*a``: refused, not expanded, so an alias bomb of a few hundred
+bytes costs nothing; ``include:`` shares blocks between files instead).
+
 Includes: a mapping may hold ``include: other.yaml`` (or a list of files). The included file's
 mapping is the base and the keys written next to ``include`` override it (deep merge). The path is
 relative to the file that holds the ``include``; includes may nest; a cycle is an error.
@@ -21,7 +27,8 @@ import yaml
 
 from vortexhub.core.config.errors import ConfigProblem, format_path
 
-__all__ = ["INCLUDE_KEY", "ScenarioLoader", "load_yaml_file", "parse_value", "resolve_includes"]
+__all__ = ["INCLUDE_KEY", "MAX_BYTES", "MAX_DEPTH", "ScenarioLoader", "load_yaml_file", "not_utf8",
+           "parse_value", "resolve_includes"]
 
 INCLUDE_KEY = "include"
 
@@ -35,12 +42,43 @@ _FLOAT = re.compile(
 )
 
 
+#: Largest scenario (or included) file [bytes]; PyYAML reads about 1 MB in several seconds.
+MAX_BYTES = 1 << 20
+
+#: Deepest nesting of mappings and lists a scenario file may have (a real one has about 8).
+MAX_DEPTH = 64
+
+_NO_ALIASES = ("anchors (&name) and aliases (*name) are not allowed in a scenario file; use "
+               "include: to share a block")
+
+
 class ScenarioLoader(yaml.SafeLoader):
-    """Safe loader that reads ``1e-3`` as a float and records duplicate keys."""
+    """Safe loader that reads ``1e-3`` as a float and records duplicate keys.
+
+    Anchors and aliases are refused where they stand (an alias bomb of a few hundred bytes
+    would otherwise expand to gigabytes); so is nesting deeper than :data:`MAX_DEPTH`.
+    """
 
     def __init__(self, stream: Any):
         super().__init__(stream)
         self.duplicates: list[tuple[str, int]] = []
+        self._depth = 0
+
+    def compose_node(self, parent: Any, index: Any) -> Any:
+        event = self.peek_event()
+        if isinstance(event, yaml.AliasEvent) or getattr(event, "anchor", None) is not None:
+            raise yaml.composer.ComposerError(None, None, _NO_ALIASES, event.start_mark)
+        if isinstance(event, yaml.CollectionStartEvent):
+            if self._depth >= MAX_DEPTH:
+                raise yaml.composer.ComposerError(
+                    None, None, f"nested deeper than {MAX_DEPTH} levels of mappings and lists",
+                    event.start_mark)
+            self._depth += 1
+            try:
+                return super().compose_node(parent, index)
+            finally:
+                self._depth -= 1
+        return super().compose_node(parent, index)
 
     def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
         seen: set[Any] = set()
@@ -86,10 +124,24 @@ def load_yaml_file(path: Path, display: str) -> tuple[Any, list[ConfigProblem]]:
         Name used for the file in problems.
     """
     try:
-        text = path.read_text(encoding="utf-8")
+        raw = path.read_bytes()
     except OSError as exc:
         return None, [ConfigProblem(display, "", f"cannot read file: {exc.strerror or exc}")]
-    loader = ScenarioLoader(text)
+    if len(raw) > MAX_BYTES:
+        return None, [ConfigProblem(display, "", f"file of {len(raw):,} bytes; a scenario file "
+                                                 f"may hold at most {MAX_BYTES:,} bytes")]
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        return None, [ConfigProblem(display, "", not_utf8(raw, exc))]
+    try:
+        loader = ScenarioLoader(text)
+    except yaml.reader.ReaderError as exc:  # a control character: line and column, not offset
+        before = text[: exc.position]
+        line, column = before.count("\n") + 1, len(before) - (before.rfind("\n") + 1) + 1
+        return None, [ConfigProblem(display, "", f"invalid YAML: line {line}, column {column}: "
+                                                 f"control character #x{exc.character:04x} is "
+                                                 "not allowed")]
     try:
         data = loader.get_single_data()
     except yaml.MarkedYAMLError as exc:
@@ -106,6 +158,15 @@ def load_yaml_file(path: Path, display: str) -> tuple[Any, list[ConfigProblem]]:
         for key, line in loader.duplicates
     ]
     return data, problems
+
+
+def not_utf8(raw: bytes, exc: UnicodeDecodeError) -> str:
+    """``not UTF-8 text: byte 0xff at line 3, column 7 (...)`` for a decoding error."""
+    before = raw[: exc.start]
+    line = before.count(b"\n") + 1
+    column = len(before) - (before.rfind(b"\n") + 1) + 1
+    return (f"not UTF-8 text: byte 0x{raw[exc.start]:02x} at line {line}, column {column} "
+            "(save the file as UTF-8)")
 
 
 def _deep_merge(base: Any, over: Any) -> Any:

@@ -16,7 +16,9 @@ also takes a constant expression with units (``"1.4deg"``, ``"2*pi"``).
 
 The expression language is parsed with :mod:`ast` and only a whitelisted tree is accepted
 (numbers, the names ``t pi e deg rad``, ``+ - * / **``, unary ``+ -`` and the functions in
-:data:`FUNCTIONS`); it is compiled into closures and never passed to ``eval``. Evaluation
+:data:`FUNCTIONS`); it is compiled into closures and never passed to ``eval``. An expression
+is at most :data:`MAX_EXPRESSION_CHARS` characters and :data:`MAX_EXPRESSION_DEPTH` levels
+deep (a 100 000-term sum is refused with that message, not a ``RecursionError``). Evaluation
 carries the derivative along (forward-mode dual numbers), so :meth:`derivative` is exact for
 every kind.
 
@@ -40,6 +42,8 @@ from pydantic import BeforeValidator, ConfigDict, Field, PrivateAttr, model_vali
 from vortexhub.core.config.base import FrozenStrictModel
 
 __all__ = [
+    "MAX_EXPRESSION_CHARS",
+    "MAX_EXPRESSION_DEPTH",
     "ExpressionError",
     "compile_expression",
     "parse_quantity",
@@ -56,6 +60,9 @@ __all__ = [
 ]
 
 DEG = math.pi / 180.0
+#: Longest expression [characters], deepest tree (the compiled closures recurse that deep).
+MAX_EXPRESSION_CHARS = 2000
+MAX_EXPRESSION_DEPTH = 200
 CONSTANTS = {"pi": math.pi, "e": math.e, "deg": DEG, "rad": 1.0}
 
 
@@ -143,7 +150,13 @@ def _bad(source: str, node: ast.AST, what: str, hint: str, token: str | None = N
     if token is None:
         token = ast.get_source_segment(source, node) or type(node).__name__
     where = f" at column {col + 1}" if col is not None else ""
-    return ExpressionError(f"{what} {token!r}{where} in expression {source!r}; {_HINTS[hint]}")
+    return ExpressionError(f"{what} {_clip(token)}{where} in expression {_clip(source)}; "
+                           f"{_HINTS[hint]}")
+
+
+def _clip(text: str, limit: int = 80) -> str:
+    """``repr(text)``, cut to its first ``limit`` characters (with ``...``) if longer."""
+    return repr(text) if len(text) <= limit else repr(text[:limit]) + "..."
 
 
 def _op_token(source: str, node: ast.AST) -> tuple[str, int | None]:
@@ -172,6 +185,10 @@ def compile_expression(source: str, allow_t: bool = True) -> Callable:
     """
     if not isinstance(source, str):
         raise ExpressionError(f"an expression must be a string, got {type(source).__name__}")
+    if len(source) > MAX_EXPRESSION_CHARS:
+        raise ExpressionError(f"expression of {len(source):,} characters (at most "
+                              f"{MAX_EXPRESSION_CHARS:,}): {_clip(source, 40)}; use a table "
+                              "(type: table) for a long series of points")
     text = _UNIT_SUFFIX.sub(r"(\1*\2)", source.strip())
     if not text:
         raise ExpressionError("empty expression")
@@ -179,7 +196,13 @@ def compile_expression(source: str, allow_t: bool = True) -> Callable:
         tree = ast.parse(text, mode="eval")
     except SyntaxError as exc:
         col = f" at column {exc.offset}" if exc.offset else ""
-        raise ExpressionError(f"syntax error{col} in expression {source!r}: {exc.msg}") from None
+        raise ExpressionError(f"syntax error{col} in expression {_clip(source)}: "
+                              f"{exc.msg}") from None
+    depth = _depth(tree.body)
+    if depth > MAX_EXPRESSION_DEPTH:
+        raise ExpressionError(f"expression nested more than {MAX_EXPRESSION_DEPTH} levels "
+                              "deep (each operator and call is a level): "
+                              f"{_clip(source, 40)}")
 
     def build(node: ast.AST) -> Callable:
         if isinstance(node, ast.Constant):
@@ -226,6 +249,19 @@ def compile_expression(source: str, allow_t: bool = True) -> Callable:
         raise _bad(text, node, "construct not allowed:", "construct")
 
     return build(tree.body)
+
+
+def _depth(root: ast.AST) -> int:
+    """Depth of an expression tree (iterative: a deep tree is measured, not recursed into)."""
+    deepest, stack = 0, [(root, 1)]
+    while stack:
+        node, depth = stack.pop()
+        deepest = max(deepest, depth)
+        if deepest > MAX_EXPRESSION_DEPTH:
+            return deepest
+        stack.extend((child, depth + 1) for child in ast.iter_child_nodes(node)
+                     if not isinstance(child, ast.expr_context | ast.operator | ast.unaryop))
+    return deepest
 
 
 def _uses_t(node: ast.AST) -> bool:
