@@ -52,8 +52,9 @@ class _DirectFile:
     the number of system calls stays small.
     """
 
-    def __init__(self, path: Path):
-        self._fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
+    def __init__(self, path: Path, exclusive: bool = False):
+        flags = os.O_WRONLY | os.O_CREAT | (os.O_EXCL if exclusive else os.O_TRUNC)
+        self._fd = os.open(path, flags, 0o644)  # exclusive: FileExistsError, even for a link
         self._pos = 0
 
     def write(self, data: bytes) -> int:
@@ -85,24 +86,27 @@ class McapWriter:
     Parameters
     ----------
     path : str or Path
-        File to create (truncated if it exists).
+        File to create (truncated if it exists, unless ``exclusive``).
     chunk_size : int
         Uncompressed chunk size [bytes] at which a chunk is closed and written.
     compression : {"zstd", "lz4", "none"}
         Chunk compression.
     profile : str
         MCAP profile string of the header ("" for none).
+    exclusive : bool
+        Refuse (``FileExistsError``) a path that exists already, a symbolic link included,
+        instead of truncating it.
     """
 
     def __init__(self, path: str | Path, chunk_size: int = 64 * 1024,
-                 compression: str = "zstd", profile: str = ""):
+                 compression: str = "zstd", profile: str = "", exclusive: bool = False):
         if compression not in _COMPRESSION:
             raise ValueError(f"compression {compression!r}: expected one of "
                              f"{sorted(_COMPRESSION)}")
         if chunk_size <= 0:
             raise ValueError(f"chunk_size {chunk_size}: expected a positive number of bytes")
         self.path = Path(path)
-        self._file = _DirectFile(self.path)
+        self._file = _DirectFile(self.path, exclusive)
         self._writer = Writer(self._file, chunk_size=chunk_size,
                               compression=_COMPRESSION[compression], enable_data_crcs=True)
         self._writer.start(profile=profile, library=LIBRARY)

@@ -130,18 +130,26 @@ def run(config: ConfigArg,
             help="Write checkpoint.pkl in the run folder every N ticks.")] = None,
         restart: Annotated[Path | None, typer.Option(
             "--restart", help="Continue from a checkpoint.pkl of the same scenario.")] = None,
+        force: Annotated[bool, typer.Option(
+            "--force", help="Write into a --out folder that is not empty (files of the same "
+                            "names are overwritten; the MCAP log never is).")] = False,
         ) -> None:
     """Run a scenario and write its run folder (summary.json, run.mcap, ...)."""
     from vortexhub.core.bus.checkpoint import CheckpointError
     from vortexhub.core.config import ConfigError, load_scenario
+    from vortexhub.rundir import check_out_dir
     from vortexhub.runner import run_scenario
 
     try:
         scenario = load_scenario(config, set_ or [])
+        if out is not None:
+            check_out_dir(out, force)
     except ConfigError as exc:
         _report_problems(exc)
         raise typer.Exit(EXIT_CONFIG) from None
     options = {"checkpoint_every": checkpoint_every, "restart": restart}
+    if force:  # Simulation/run_scenario pass it to make_run_dir(..., force=)
+        options["force"] = True
     handler = RichHandler(console=err_console, show_time=False, show_path=False,
                           level=logging.WARNING)
     logging.getLogger("vortexhub").addHandler(handler)

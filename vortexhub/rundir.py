@@ -23,9 +23,9 @@ import numpy as np
 
 import vortexhub
 from vortexhub.core.bus import Bus, RunReport, Status
-from vortexhub.core.config import Scenario
+from vortexhub.core.config import ConfigError, ConfigProblem, Scenario
 
-__all__ = ["RunResult", "RunLog", "collect_figures", "json_safe", "make_run_dir",
+__all__ = ["RunResult", "RunLog", "check_out_dir", "collect_figures", "json_safe", "make_run_dir",
            "summary_of", "write_summary"]
 
 
@@ -72,15 +72,46 @@ def json_safe(value: Any) -> Any:
     return str(value)
 
 
+def _folder_problem(path: Path, why: str, label: str = "--out") -> ConfigError:
+    return ConfigError([ConfigProblem(label, "", f"{path}: {why}")])
+
+
+def check_out_dir(out: str | Path, force: bool = False) -> None:
+    """Refuse ``out`` as a run folder (``ConfigError``) if it is a file, or a folder that holds
+    anything and ``force`` is false; nothing is created (``vortexhub run`` asks before its
+    progress bar starts)."""
+    path = Path(out)
+    if path.exists() and not path.is_dir():
+        raise _folder_problem(path, "is a file, not a folder")
+    if path.is_dir() and not force and any(path.iterdir()):
+        raise _folder_problem(path, "is not empty (an old run's files would mix with this "
+                                    "run's); give a new folder, or --force to write into it "
+                                    "anyway")
+
+
 def make_run_dir(name: str, out: str | Path | None = None, root: str | Path = "runs",
-                 now: _dt.datetime | None = None) -> Path:
+                 now: _dt.datetime | None = None, *, force: bool = False) -> Path:
     """Create and return the run folder: ``out``, or ``<root>/<name>-<UTC stamp>/``.
 
-    A second run within the same second gets ``-2``, ``-3`` ... appended.
+    A second run within the same second gets ``-2``, ``-3`` ... appended. ``out`` may be a new
+    or an empty folder; a folder that holds anything (an old run's files) is refused unless
+    ``force`` (then files of the same names are overwritten, except the MCAP log, which never
+    overwrites a file).
+
+    Raises
+    ------
+    ConfigError
+        If ``out`` is a file, a non-empty folder without ``force``, or cannot be created
+        (one problem for ``--out``).
     """
     if out is not None:
         path = Path(out)
-        path.mkdir(parents=True, exist_ok=True)
+        check_out_dir(path, force)
+        try:
+            path.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise _folder_problem(path, f"cannot create the run folder: "
+                                        f"{exc.strerror or exc}") from None
         return path
     now = now or _dt.datetime.now(_dt.UTC)
     stem = f"{name}-{now.strftime('%Y%m%dT%H%M%SZ')}"
@@ -93,6 +124,9 @@ def make_run_dir(name: str, out: str | Path | None = None, root: str | Path = "r
         except FileExistsError:
             n += 1
             path = Path(root) / f"{stem}-{n}"
+        except OSError as exc:
+            raise _folder_problem(path, f"cannot create the run folder: "
+                                        f"{exc.strerror or exc}", "run folder") from None
 
 
 class RunLog:

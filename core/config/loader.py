@@ -14,7 +14,11 @@ every problem found in any of them (a broken phase only stops what depends on it
    validate its ``config:`` block with the class's ``Config`` model (``engine:`` with the engine
    plugin's, :class:`vortexhub.core.config.engine.EngineSettings`).
 
-A ``use: module:Class`` may name a module in the scenario's folder (appended to ``sys.path``).
+A ``use: module:Class`` may name a module in the scenario's folder (appended to ``sys.path``)
+or the module of an installed plugin; nothing else is imported
+(:func:`vortexhub.core.config.plugins.use_problem`). The run folder's stem (``run.name``, else
+``case``, else the file stem) must be a plain folder name
+(:func:`vortexhub.core.config.scenario.folder_stem_problem`).
 Plugin ``Config`` models and ``EngineSettings`` are validated with the pydantic context
 ``{"base_dir": <folder of the scenario file>, "scenario_file": <path>}`` so that a validator can
 resolve a relative file name against the scenario's folder.
@@ -41,7 +45,12 @@ from vortexhub.core.config.errors import (
 from vortexhub.core.config.model import PluginEntry, Scenario
 from vortexhub.core.config.overrides import apply_overrides
 from vortexhub.core.config.plugins import installed_plugins, is_observer, try_load_plugin_class
-from vortexhub.core.config.scenario import PluginSettings, ScenarioSettings
+from vortexhub.core.config.scenario import (
+    MAX_NAME,
+    PluginSettings,
+    ScenarioSettings,
+    folder_stem_problem,
+)
 from vortexhub.core.config.yamlio import load_yaml_file, resolve_includes
 
 __all__ = ["configs_root", "find_scenario", "load_scenario", "packaged_scenarios"]
@@ -219,6 +228,17 @@ def load_scenario(source: str | Path | Mapping, overrides: Sequence[str] = (), *
 
     top, found = _validate_block(ScenarioSettings, raw, (), file, origin_of, context)
     problems += found
+    if top is not None and top.run.name is None:  # the case (or the file stem) names the folder
+        default = top.case or stem
+        why = folder_stem_problem(default)
+        if why and top.case is not None:
+            problems.append(ConfigProblem(origin_of(("case",)) or file, "case",
+                                          f"is the run folder stem when run.name is not "
+                                          f"given, and it {why} (or give run.name)"))
+        elif why and len(default) > MAX_NAME:
+            problems.append(ConfigProblem(file, "", f"the file name is the run folder stem when "
+                                                    f"neither run.name nor case is given, and "
+                                                    f"it {why} (give run.name)"))
     tuning = _engine_tuning(raw)
     engine_tuning: dict = {}
     if isinstance(tuning, dict):
@@ -254,7 +274,7 @@ def load_scenario(source: str | Path | Mapping, overrides: Sequence[str] = (), *
             disabled.append(name)
             continue
         use_path = prefix if is_engine else (*prefix, "use")
-        cls, message = try_load_plugin_class(settings.use)
+        cls, message = try_load_plugin_class(settings.use, root)
         if cls is None and is_engine and message.startswith("unknown plugin"):
             message = (f"no aero engine installed: an engine: block needs the plugin "
                        f"'{ENGINE_PLUGIN[1]}' ({message})")

@@ -45,6 +45,7 @@ from vortexhub.core.bus.plugin import Observer, PluginSpec, Role, SetupContext, 
 from vortexhub.core.bus.signal import Signal
 from vortexhub.core.bus.status import Status
 from vortexhub.core.config.base import StrictModel
+from vortexhub.core.config.paths import RunPath, resolve_in_run
 from vortexhub.core.signals import RUN_CONFIG
 from vortexhub.plugins.mcap.foxglove import SCHEMAS
 from vortexhub.plugins.mcap.pose import PoseSource
@@ -61,7 +62,8 @@ class McapLogConfig(StrictModel):
     thins that further (a cloud only at ticks that are multiples of it).
     """
 
-    file: str = Field("run.mcap", description="file name, relative to the run folder")
+    file: RunPath = Field("run.mcap", description="file name, relative to the run folder "
+                          "(inside it: no '..', not absolute; never an existing file)")
     include: list[str] = Field(default_factory=lambda: ["*"],
                                description="signals to log (globs)")
     exclude: list[str] = Field(default_factory=list,
@@ -126,15 +128,19 @@ class McapLogger(Observer):
         from vortexhub.adapters.mcap import McapWriter
 
         cfg = self.config
-        path = Path(cfg.file)
-        if not path.is_absolute():
-            if ctx.run_dir is None:
-                raise ValueError(f"plugin '{self.name}' (mcap): no run folder to write "
-                                 f"'{cfg.file}' into; give config.file as an absolute path")
-            path = Path(ctx.run_dir) / path
+        if ctx.run_dir is None:
+            raise ValueError(f"plugin '{self.name}' (mcap): no run folder to write "
+                             f"'{cfg.file}' into")
+        path = resolve_in_run(ctx.run_dir, cfg.file)
         path.parent.mkdir(parents=True, exist_ok=True)
         self.path = path
-        self._w = McapWriter(path, chunk_size=cfg.chunk_size, compression=cfg.compression)
+        try:
+            self._w = McapWriter(path, chunk_size=cfg.chunk_size, compression=cfg.compression,
+                                 exclusive=True)
+        except FileExistsError:
+            raise ValueError(f"plugin '{self.name}' (mcap): {path} exists already; the logger "
+                             "never overwrites a file (give another config.file, or a fresh "
+                             "run folder)") from None
         self._write_run_metadata(ctx)
         used: set[str] = set()
         for sig in ctx.signals.values():

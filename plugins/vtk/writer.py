@@ -41,6 +41,7 @@ from pydantic import Field
 from vortexhub.core.bus import Observer, PluginSpec, Role, SetupContext, Snapshot
 from vortexhub.core.bus.time import to_s
 from vortexhub.core.config.base import StrictModel
+from vortexhub.core.config.paths import RunPath, resolve_in_run
 from vortexhub.core.signals import shared
 
 PARTICLES = "aero/particles"
@@ -60,7 +61,7 @@ class VtkConfig(StrictModel):
     particles, surfaces : bool
         Write the particle field / the lifting lines.
     folder : str
-        Sub-folder of the run folder.
+        Sub-folder of the run folder (inside it: no ``..``, not absolute).
     cell_data : list of str or None
         Signals attached to the lifting-line cells; None attaches every array under ``aero/``
         whose length equals the number of segments.
@@ -69,7 +70,7 @@ class VtkConfig(StrictModel):
     every: int = Field(10, ge=1)
     particles: bool = True
     surfaces: bool = True
-    folder: str = "vtk"
+    folder: RunPath = "vtk"
     cell_data: list[str] | None = None
 
 
@@ -88,7 +89,8 @@ class VtkWriter(Observer):
 
         self.ctx = ctx
         self.every = self.config.every
-        self.folder = None if ctx.run_dir is None else Path(ctx.run_dir) / self.config.folder
+        self.folder = (None if ctx.run_dir is None
+                       else resolve_in_run(ctx.run_dir, self.config.folder))
         cat = ctx.signals
         if self.config.cell_data is not None:
             missing = [n for n in self.config.cell_data if n not in cat]
