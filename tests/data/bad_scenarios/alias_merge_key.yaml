@@ -1,0 +1,5 @@
+# expect: alias_merge_key.yaml: invalid YAML: line 2, column 7: anchors (&name) and aliases (*name) are not allowed in a scenario file; use include: to share a block
+base: &b {dt: 0.01, steps: 5}
+run:
+  <<: *b
+  name: bad

@@ -1,0 +1,4 @@
+# expect: log_file_home.yaml: plugins.log.config.file: must be a path inside the run folder, not an absolute path (got '~/victim.mcap'): it is relative to runs/<name>-<UTC stamp>/
+run: {name: bad, dt: 0.01, steps: 5}
+plugins:
+  log: {config: {file: ~/victim.mcap}}

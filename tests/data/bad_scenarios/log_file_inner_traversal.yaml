@@ -1,0 +1,4 @@
+# expect: log_file_inner_traversal.yaml: plugins.log.config.file: must stay inside the run folder: '..' is not allowed (got 'sub/../../victim.mcap')
+run: {name: bad, dt: 0.01, steps: 5}
+plugins:
+  log: {config: {file: sub/../../victim.mcap}}

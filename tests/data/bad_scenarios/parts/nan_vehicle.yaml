@@ -1,0 +1,2 @@
+surfaces:
+  wing: {span: 2.0, chord: .nan}

@@ -1,0 +1,9 @@
+# expect: timefunc_nan.yaml: plugins.kin.config.pitch.value: expected a finite number (got nan)
+run: {name: bad, dt: 0.01, steps: 5}
+plugins:
+  log: {enabled: false}
+  kin:
+    use: prescribed
+    config:
+      velocity_N: [10, 0, 0]
+      pitch: {type: constant, value: .nan}
