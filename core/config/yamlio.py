@@ -7,7 +7,8 @@ records every duplicate key with its line.
 
 Hostile input is refused with one problem naming the file (and the line and column where
 there is one): bytes that are not UTF-8 (``not UTF-8 text: byte 0xe9 at line 2, column 9``),
-control characters, files over :data:`MAX_BYTES`, nesting deeper than :data:`MAX_DEPTH`, and
+control characters, files over :data:`MAX_BYTES`, nesting deeper than :data:`MAX_DEPTH`, more
+than :data:`MAX_INCLUDES` includes, and
 every anchor and alias (``&a``/``*a``: refused, not expanded, so an alias bomb of a few hundred
 bytes costs nothing; ``include:`` shares blocks between files instead).
 
@@ -27,8 +28,8 @@ import yaml
 
 from vortexhub.core.config.errors import ConfigProblem, format_path
 
-__all__ = ["INCLUDE_KEY", "MAX_BYTES", "MAX_DEPTH", "ScenarioLoader", "load_yaml_file", "not_utf8",
-           "parse_value", "resolve_includes"]
+__all__ = ["INCLUDE_KEY", "MAX_BYTES", "MAX_DEPTH", "MAX_INCLUDED_BYTES", "MAX_INCLUDES",
+           "ScenarioLoader", "load_yaml_file", "not_utf8", "parse_value", "resolve_includes"]
 
 INCLUDE_KEY = "include"
 
@@ -44,6 +45,11 @@ _FLOAT = re.compile(
 
 #: Largest scenario (or included) file [bytes]; PyYAML reads about 1 MB in several seconds.
 MAX_BYTES = 1 << 20
+
+#: Most ``include:`` files loaded for one scenario (each time a file is included counts) and
+#: most bytes they hold together.
+MAX_INCLUDES = 256
+MAX_INCLUDED_BYTES = 8 << 20
 
 #: Deepest nesting of mappings and lists a scenario file may have (a real one has about 8).
 MAX_DEPTH = 64
@@ -201,6 +207,7 @@ def resolve_includes(
     problems: list[ConfigProblem],
     path: tuple = (),
     stack: tuple[Path, ...] = (),
+    budget: dict | None = None,
 ) -> Any:
     """Replace every ``include:`` by the included mapping, merged under the local keys.
 
@@ -219,14 +226,22 @@ def resolve_includes(
         included file.
     problems : list of ConfigProblem
         Appended to.
+    budget : dict, optional
+        ``{"files", "bytes", "said"}``: what may still be included (default
+        :data:`MAX_INCLUDES` files and :data:`MAX_INCLUDED_BYTES` bytes for the whole
+        scenario): a file included at many keys counts each time, so an include bomb (two
+        includes of a file that includes twice ...) stops at the limit with one problem.
     """
+    if budget is None:
+        budget = {"files": MAX_INCLUDES, "bytes": MAX_INCLUDED_BYTES, "said": False}
     if isinstance(node, list):
-        return [resolve_includes(v, file, display, root, origins, problems, (*path, i), stack)
-                for i, v in enumerate(node)]
+        return [resolve_includes(v, file, display, root, origins, problems, (*path, i), stack,
+                                 budget) for i, v in enumerate(node)]
     if not isinstance(node, dict):
         return node
     before = set(origins)
-    local = {k: resolve_includes(v, file, display, root, origins, problems, (*path, k), stack)
+    local = {k: resolve_includes(v, file, display, root, origins, problems, (*path, k), stack,
+                                 budget)
              for k, v in node.items() if k != INCLUDE_KEY}
     inner = set(origins) - before  # marks of includes nested inside the local keys
     if INCLUDE_KEY not in node:
@@ -249,6 +264,16 @@ def resolve_includes(
             problems.append(ConfigProblem(display, where, f"no such file '{target}' "
                                                           f"(looked for {inc})"))
             continue
+        budget["files"] -= 1
+        budget["bytes"] -= inc.stat().st_size
+        if budget["files"] < 0 or budget["bytes"] < 0:
+            if not budget["said"]:
+                problems.append(ConfigProblem(display, where, f"more than {MAX_INCLUDES} "
+                                              f"includes or {MAX_INCLUDED_BYTES:,} included "
+                                              "bytes in the scenario (a file included in a "
+                                              "block that is itself included many times?)"))
+                budget["said"] = True
+            continue
         data, found = load_yaml_file(inc, inc_display)
         problems.extend(found)
         if data is None:
@@ -258,7 +283,7 @@ def resolve_includes(
                                                            f"value) to be included at {where}"))
             continue
         data = resolve_includes(data, inc, inc_display, root, origins, problems, path,
-                                (*stack, file.resolve()))
+                                (*stack, file.resolve()), budget)
         _mark(data, path, inc_display, origins, overwrite=False)
         base = _deep_merge(base, data)
     origins.pop(path, None)  # the mapping itself belongs to the file that includes

@@ -309,3 +309,19 @@ def test_force_writes_into_a_non_empty_out(tmp_path):
     assert result.exit_code == 0, result.output
     assert (old / "summary.json").is_file() and (old / "run.mcap").is_file()
     assert (old / "notes.txt").read_text() == "mine\n"
+
+
+def test_an_include_bomb_stops_at_the_include_limit(tmp_path):
+    """Each level includes the next twice: 2**12 loads without the limit, one problem with."""
+    for level in range(12):
+        (tmp_path / f"l{level}.yaml").write_text(
+            f"a: {{include: l{level + 1}.yaml}}\nb: {{include: l{level + 1}.yaml}}\n")
+    (tmp_path / "l12.yaml").write_text("x: 1\n")
+    path = tmp_path / "bomb.yaml"
+    path.write_text("run: {name: bomb, dt: 0.01, steps: 5}\nextra: {include: l0.yaml}\n")
+    started = time.perf_counter()
+    with pytest.raises(ConfigError) as info:
+        load_scenario(path)
+    assert time.perf_counter() - started < 5
+    limit = [p for p in info.value.problems if "more than 256 includes" in p.message]
+    assert len(limit) == 1 and limit[0].path.endswith("include")
