@@ -21,7 +21,7 @@ import numpy as np
 
 from vortexhub.core.aero.lattice import Lattice
 
-__all__ = ["trailing_particles", "unsteady_particles", "wake_gap"]
+__all__ = ["near_field_per_step", "trailing_particles", "unsteady_particles", "wake_gap"]
 
 
 def wake_gap(te: np.ndarray, te_prev: np.ndarray, u_inf: np.ndarray, dt: float) -> np.ndarray:
@@ -29,8 +29,63 @@ def wake_gap(te: np.ndarray, te_prev: np.ndarray, u_inf: np.ndarray, dt: float) 
     return te_prev + np.asarray(u_inf) * dt - te
 
 
+def near_field_per_step(lat: Lattice, gap: np.ndarray, overlap: float, p_min: int,
+                        chord_fraction: float, spacing_fraction: float | None,
+                        max_per_step: int) -> np.ndarray:
+    """Trailing particles per step of every trailing-edge node, from its chord and spacing.
+
+    The near-field rule (``engine.wake.near_field.mode: chord``, docs/theory_wing.md "Wake
+    near field"): the core of a node's particles may not exceed
+    ``σ_max = f_c c_i`` (and ``<= f_s Δs_i`` where ``f_s`` is given), with ``c_i`` and ``Δs_i``
+    the smaller chord and the smaller width of the (one or two) strips the node bounds, so the
+    node sheds
+
+        p_i = clip(ceil(λ |d_i| / σ_max), p_min, p_max)
+
+    particles over its gap ``d_i``, each of core ``σ_i = λ |d_i| / p_i`` (<= σ_max unless
+    ``p_max`` binds): the particles still overlap along the wake by λ. Per node, with no
+    assumption about the surface (a wing's tip and a rotor blade's tip alike).
+
+    Parameters
+    ----------
+    lat : Lattice
+    gap : numpy.ndarray, shape (t, 3)
+        Downstream gap of every trailing-edge node [m] (:func:`wake_gap`).
+    overlap : float
+        λ = ``wake.overlap`` [1].
+    p_min : int
+        ``wake.p_per_step``: the fewest particles per node and step.
+    chord_fraction : float
+        f_c [1].
+    spacing_fraction : float or None
+        f_s [1]; None: no cap from the strip width.
+    max_per_step : int
+        p_max [1].
+
+    Returns
+    -------
+    numpy.ndarray, shape (t,), int
+    """
+    c_node = np.empty(lat.te.shape[0])
+    w_node = np.empty(lat.te.shape[0])
+    for s in lat.surfaces:
+        for src, out in ((lat.strip_chord[s.strips], c_node), (lat.strip_width[s.strips],
+                                                               w_node)):
+            v = np.empty(s.n_span + 1)
+            v[0], v[-1] = src[0], src[-1]
+            v[1:-1] = np.minimum(src[:-1], src[1:])
+            out[s.te_nodes] = v
+    sig_max = chord_fraction * c_node
+    if spacing_fraction is not None:
+        sig_max = np.minimum(sig_max, spacing_fraction * w_node)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        p = np.ceil(overlap * np.linalg.norm(gap, axis=1) / sig_max)
+    p = np.where(np.isfinite(p), p, max_per_step)
+    return np.clip(p, p_min, max_per_step).astype(np.int64)
+
+
 def trailing_particles(lat: Lattice, gamma_prev: np.ndarray, gap: np.ndarray,
-                       p_per_step: int = 1, min_gamma: float = 0.0):
+                       p_per_step: int | np.ndarray = 1, min_gamma: float = 0.0):
     """Trailing-circulation particles of the shedding edges.
 
     Parameters
@@ -41,8 +96,9 @@ def trailing_particles(lat: Lattice, gamma_prev: np.ndarray, gap: np.ndarray,
         Ring circulations of the step that created the gap [m^2/s].
     gap : numpy.ndarray, shape (t, 3)
         Downstream gap of every trailing-edge node [m] (:func:`wake_gap`).
-    p_per_step : int
-        Particles per node and step.
+    p_per_step : int or numpy.ndarray of int, shape (t,)
+        Particles per node and step: one number for every node, or one per trailing-edge
+        node (:func:`near_field_per_step`).
     min_gamma : float
         Nodes whose |Γ| is at most this [m^2/s] shed nothing.
 
@@ -55,6 +111,8 @@ def trailing_particles(lat: Lattice, gamma_prev: np.ndarray, gap: np.ndarray,
     g_node = lat.te_trailing_gamma(gamma_prev)
     keep = lat.te_shed & (np.abs(g_node) > min_gamma)
     te, d, g = lat.te[keep], gap[keep], g_node[keep]
+    if not np.isscalar(p_per_step):
+        return _per_node(te, d, g, np.asarray(p_per_step)[keep])
     if te.shape[0] == 0 or p_per_step < 1:
         z = np.zeros((0, 3))
         return z, z.copy(), np.zeros(0)
@@ -63,6 +121,17 @@ def trailing_particles(lat: Lattice, gamma_prev: np.ndarray, gap: np.ndarray,
     gam = np.broadcast_to((g[:, None] * d / p_per_step)[None], x.shape)
     length = np.broadcast_to(np.linalg.norm(d, axis=1)[None] / p_per_step, x.shape[:2])
     return x.reshape(-1, 3), np.ascontiguousarray(gam.reshape(-1, 3)), length.reshape(-1).copy()
+
+
+def _per_node(te, d, g, p):
+    """:func:`trailing_particles` with ``p[i]`` particles at node i (node by node)."""
+    p = np.maximum(p.astype(np.int64), 0)
+    node = np.repeat(np.arange(te.shape[0]), p)
+    q = np.arange(node.size) - np.repeat(np.cumsum(p) - p, p)
+    pn = p[node].astype(float)
+    x = te[node] + ((q + 0.5) / pn)[:, None] * d[node]
+    gam = g[node, None] * d[node] / pn[:, None]
+    return x, gam, np.linalg.norm(d, axis=1)[node] / pn
 
 
 def unsteady_particles(lat: Lattice, gamma: np.ndarray, gamma_prev: np.ndarray,

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from vortexhub.core.config.base import StrictModel
 from vortexhub.core.config.vehicle import VehicleConfig
@@ -61,6 +61,36 @@ class StateSettings(StrictModel):
     omega_B: Vec3 = (0.0, 0.0, 0.0)
 
 
+class NearFieldSettings(StrictModel):
+    """Tip- and chord-aware trailing particles (``engine.wake.near_field``).
+
+    ``mode: chord`` caps the core of every trailing-edge node's particles at
+    ``σ_max = chord_fraction · c`` (c: the smaller chord of the strips the node bounds; with
+    ``spacing_fraction`` also ``σ_max <= spacing_fraction · Δs``, Δs the smaller strip width)
+    by shedding ``p = ceil(overlap · |d| / σ_max)`` particles per step over the node's gap d
+    (at least ``p_per_step``, at most ``max_per_step``), each of core ``overlap · |d| / p``, so
+    they still overlap along the wake by ``overlap``. ``off`` (default): every node sheds
+    ``p_per_step`` particles of core ``overlap · |d| / p_per_step``, as before.
+    docs/theory_wing.md ("Wake near field") states the rule and what it measured.
+
+    Parameters
+    ----------
+    mode : {'off', 'chord'}
+    chord_fraction : float
+        f_c: largest trailing core over the local chord [1]; 1/8 keeps the cores within half
+        the quarter chord between a strip's control point and its trailing edge.
+    spacing_fraction : float, optional
+        f_s: largest trailing core over the local strip width [1] (default: no such cap).
+    max_per_step : int
+        Most trailing particles per node and step [1].
+    """
+
+    mode: Literal["off", "chord"] = "off"
+    chord_fraction: float = Field(default=0.125, gt=0)
+    spacing_fraction: float | None = Field(default=None, gt=0)
+    max_per_step: int = Field(default=32, ge=1, le=1000)
+
+
 class WakeSettings(StrictModel):
     """Shedding of the surfaces' wake into the particle field.
 
@@ -84,6 +114,8 @@ class WakeSettings(StrictModel):
     min_gamma : float
         Trailing nodes and strips whose circulation (change) is at most this shed nothing
         [m^2/s].
+    near_field : NearFieldSettings
+        Tip- and chord-aware trailing particles (default ``mode: off``).
     """
 
     p_per_step: int = Field(default=1, ge=1, le=10)
@@ -93,6 +125,17 @@ class WakeSettings(StrictModel):
     shed_starting: bool = True
     max_length: float | None = Field(default=None, gt=0)
     min_gamma: float = Field(default=0.0, ge=0)
+    near_field: NearFieldSettings = Field(default_factory=NearFieldSettings)
+
+    @model_validator(mode="after")
+    def _near_field_needs_overlap(self):
+        if self.near_field.mode != "off" and self.sigma is not None:
+            raise ValueError("near_field.mode 'chord' sets the cores from overlap; it cannot "
+                             "be combined with a fixed 'sigma'")
+        if self.near_field.mode != "off" and self.near_field.max_per_step < self.p_per_step:
+            raise ValueError(f"near_field.max_per_step ({self.near_field.max_per_step}) must be "
+                             f">= p_per_step ({self.p_per_step})")
+        return self
 
 
 class LatticeSettings(StrictModel):

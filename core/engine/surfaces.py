@@ -35,7 +35,12 @@ from vortexhub.core.aero.biot_savart import segments_velocity
 from vortexhub.core.aero.forces import StripLoads, lattice_loads
 from vortexhub.core.aero.lattice import Lattice, build_lattice, te_closure_segments, with_segments
 from vortexhub.core.aero.lattice_solve import LatticeSystem, lattice_key
-from vortexhub.core.aero.shedding import trailing_particles, unsteady_particles, wake_gap
+from vortexhub.core.aero.shedding import (
+    near_field_per_step,
+    trailing_particles,
+    unsteady_particles,
+    wake_gap,
+)
 from vortexhub.core.config.engine import LatticeSettings, WakeSettings
 from vortexhub.core.kinematics.systems import kinematic_velocity
 from vortexhub.core.kinematics.vehicle import Vehicle, VehicleState
@@ -140,6 +145,16 @@ class SurfaceCoupling:
             return np.zeros_like(targets)
         return self.solver.induced_velocity(targets)
 
+    def _per_step(self, lat: Lattice, gap: np.ndarray):
+        """Trailing particles per node and step: ``wake.p_per_step``, or per node by the
+        near-field rule (``wake.near_field``, ``shedding.near_field_per_step``)."""
+        w = self.wake
+        nf = w.near_field
+        if nf.mode == "off":
+            return w.p_per_step
+        return near_field_per_step(lat, gap, w.overlap, w.p_per_step, nf.chord_fraction,
+                                   nf.spacing_fraction, nf.max_per_step)
+
     def _add(self, x, gamma, length) -> int:
         if x.shape[0] == 0:
             return 0
@@ -177,7 +192,7 @@ class SurfaceCoupling:
         g_prev = self.gamma_prev if self.gamma_prev is not None else np.zeros(lat.n_elem)
         gap = wake_gap(lat.te, lat_prev.te, self.u_inf, dt)
         if not first:
-            x, g, ln = trailing_particles(lat, g_prev, gap, self.wake.p_per_step,
+            x, g, ln = trailing_particles(lat, g_prev, gap, self._per_step(lat, gap),
                                           self.wake.min_gamma)
             n_shed += self._add(x, g, ln)
         n = lat.n_elem
