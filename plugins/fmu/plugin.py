@@ -24,6 +24,7 @@ figures, and ``restore()`` sets it back, also in a fresh run of the same scenari
 from __future__ import annotations
 
 import functools
+import logging
 from collections.abc import Mapping
 from dataclasses import dataclass
 
@@ -169,10 +170,12 @@ class FMUPlugin(Plugin):
                 raise ValueError(why)
         default = cfg.model_info().default_step
         if cfg.step is None and default is not None and round(default * 1e9) != self.step_ns:
-            ctx.log.warning("FMU %s: its default step (DefaultExperiment stepSize) is %g s but "
-                            "it steps every %g s here (period %d x dt %g s); give `step:` to "
-                            "confirm the step, or set the period", cfg.fmu, default,
-                            self.step_ns / 1e9, ctx.period, ctx.dt_ns / 1e9)
+            # coarser than the FMU's author chose: a warning; finer: only noted
+            level = logging.WARNING if self.step_ns > round(default * 1e9) else logging.INFO
+            ctx.log.log(level, "FMU %s: its default step (DefaultExperiment stepSize) is %g s but "
+                        "it steps every %g s here (period %d x dt %g s); give `step:` to "
+                        "confirm the step, or set the period", cfg.fmu, default,
+                        self.step_ns / 1e9, ctx.period, ctx.dt_ns / 1e9)
         path = resolve_fmu(cfg.fmu, cfg.shipped_version) if cfg.path is None else cfg.path
         self.fmu = FMU(path, cfg.instance_name or self.name, logger=ctx.log.getChild("fmu"),
                        logging_on=cfg.logging_on)
@@ -236,7 +239,11 @@ class FMUPlugin(Plugin):
             values = []
             for name, (e, size, scale, offset) in zip(names, rows, strict=True):
                 if e.function is not None:
-                    values.append(scale * float(e.function.value(self.fmu.time)) + offset)
+                    f = float(e.function.value(self.fmu.time))
+                    if kind == "boolean":  # true above the threshold, else where non-zero
+                        values.append(f > e.threshold if e.threshold is not None else f != 0.0)
+                    else:
+                        values.append(scale * f + offset)
                     self._now[name] = values[-1]
                     continue
                 v = np.asarray(inputs[e.signal])

@@ -188,14 +188,22 @@ def test_step_and_tolerance_problems_are_found_by_check():
 
 
 @needs_ref
-def test_default_step_differing_from_the_bus_step_is_a_warning(caplog):
-    bus = Bus([FMUPlugin("ball", {"fmu": str(BALL3), "outputs": {"h": "ball/h"}})],
-              20_000_000, 2)
-    with caplog.at_level("WARNING"):
-        assert bus.run().status == Status.OK
-    assert (f"FMU {BALL3}: its default step (DefaultExperiment stepSize) is 0.01 s but it "
-            "steps every 0.02 s here (period 1 x dt 0.02 s); give `step:` to confirm the "
-            "step, or set the period") in caplog.text
+def test_a_step_coarser_than_the_default_step_is_a_warning(caplog):
+    def levels(dt_ns):
+        caplog.clear()
+        bus = Bus([FMUPlugin("ball", {"fmu": str(BALL3), "outputs": {"h": "ball/h"}})],
+                  dt_ns, 2)
+        with caplog.at_level("INFO"):
+            assert bus.run().status == Status.OK
+        return [(r.levelname, r.getMessage()) for r in caplog.records
+                if "DefaultExperiment" in r.getMessage()]
+
+    assert levels(20_000_000) == [("WARNING", (
+        f"FMU {BALL3}: its default step (DefaultExperiment stepSize) is 0.01 s but it steps "
+        "every 0.02 s here (period 1 x dt 0.02 s); give `step:` to confirm the step, or set "
+        "the period"))]
+    assert [level for level, _ in levels(5_000_000)] == ["INFO"]  # finer: only noted
+    assert levels(10_000_000) == []
 
 
 # ---------------------------------------------------------------------------- the bus
@@ -241,6 +249,9 @@ def test_boolean_inputs_take_bool_signals_or_an_explicit_threshold():
     assert report.status == Status.OK and rows == [True, False, True, True]
     report, rows = loop({"signal": "src/x", "threshold": 0.5}, "float64", [0.2, 0.7, 0.5, 1.0])
     assert report.status == Status.OK and rows == [False, True, False, True]
+    step = {"type": "step", "t_step": 0.15, "before": 0.0, "after": 0.4}  # a time function
+    assert loop({"function": step}, "bool", [True] * 4)[1] == [False, False, True, True]
+    assert loop({"function": step, "threshold": 0.5}, "bool", [True] * 4)[1] == [False] * 4
     report, _ = loop("src/x", "float64", [0.2, 0.7, 0.5, 1.0])
     assert report.status == Status.FAILED
     assert report.errors[0].__cause__.args[0] == (
