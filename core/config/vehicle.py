@@ -107,6 +107,8 @@ class AirfoilConfig(StrictModel):
                              "(an airfoil name)")
         if self.neuralfoil is not None and self.reynolds is None:
             raise ValueError("'neuralfoil' needs 'reynolds'")
+        if self.polar is not None:
+            _check_polar(self.polar, self.drag)
         return self
 
     def load(self) -> Polar:
@@ -114,6 +116,21 @@ class AirfoilConfig(StrictModel):
         if self.polar is not None:
             return load_polar_csv(resolve_data_path(self.polar), drag=self.drag)
         return neuralfoil_polar(self.neuralfoil, self.reynolds)
+
+
+def _check_polar(path: str, drag: str) -> None:
+    """Read the polar CSV now, so that ``check`` reports a broken one at its key (file named)
+    instead of the engine failing at setup."""
+    try:
+        load_polar_csv(path, drag=drag)  # a Polar refuses non-finite values itself
+    except Exception as exc:  # noqa: BLE001 - any reading error is a problem of this key
+        text = str(exc).removeprefix(f"{path}: ")
+        if isinstance(exc, UnicodeDecodeError):
+            text = "not UTF-8 text"
+        elif isinstance(exc, IndexError):  # a header and no rows
+            text = "no rows of numbers under the header"
+        raise ValueError(f"polar file {Path(path).name}: cannot read it as a polar CSV: "
+                         f"{text}") from None
 
 
 _TRAPEZOID_KEYS = ("chord", "taper", "sweep_deg", "sweep_ref", "dihedral_deg", "twist_root_deg",

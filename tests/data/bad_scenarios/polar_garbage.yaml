@@ -1,0 +1,9 @@
+# expect: polar_garbage.yaml: engine.vehicle.surfaces.wing.airfoil: polar file garbage_polar.csv: cannot read it as a polar CSV: could not convert string to float: 'abc'
+run: {name: bad, dt: 0.01, steps: 5}
+engine:
+  state: {v_N: [10, 0, 0]}
+  vehicle:
+    surfaces:
+      wing: {span: 2.0, chord: 0.2, airfoil: {polar: parts/garbage_polar.csv}}
+plugins:
+  log: {enabled: false}
