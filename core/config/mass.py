@@ -29,10 +29,10 @@ form was given.
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import Field, model_validator
+from pydantic import Field, ValidationError, model_validator
 
 from vortexhub.core.config.base import StrictModel
 
@@ -140,6 +140,22 @@ class MassProperties(StrictModel):
     products: Vec3 | None = None
     components: list[MassComponent] | None = None
 
+    @model_validator(mode="wrap")
+    @classmethod
+    def _inertia_too(cls, data: Any, handler: Any) -> Any:
+        """A field's problem (``mass: -1``) hides the inertia check that runs after the
+        fields; run it on the raw values then, so that both are reported at once."""
+        try:
+            return handler(data)
+        except ValidationError as exc:
+            why = _raw_inertia_problem(data)
+            if why is None:
+                raise
+            extra = {"type": "value_error", "loc": (), "input": data,
+                     "ctx": {"error": ValueError(why)}}
+            raise ValidationError.from_exception_data(exc.title, [*exc.errors(), extra]) \
+                from None
+
     @model_validator(mode="after")
     def _resolve(self) -> MassProperties:
         if self.components is not None:
@@ -183,6 +199,31 @@ class MassProperties(StrictModel):
     def cg(self) -> np.ndarray:
         """CG relative to the reference point, in B [m], shape (3,)."""
         return np.asarray(self.cg_B, dtype=float)
+
+
+def _raw_inertia_problem(data: Any) -> str | None:
+    """What :func:`_check_tensor` says of the raw ``principal``/``products`` or ``inertia_B``
+    (None if they are fine or not numbers at all: then their own field reports them)."""
+    if not isinstance(data, dict):
+        return None
+    try:
+        if data.get("inertia_B") is not None:
+            J = np.asarray(data["inertia_B"], dtype=float).reshape(3, 3)
+        elif data.get("principal") is not None:
+            J = np.asarray(inertia_tensor(np.asarray(data["principal"], dtype=float),
+                                          np.asarray(data.get("products") or (0.0, 0.0, 0.0),
+                                                     dtype=float)), dtype=float)
+        else:
+            return None
+    except (TypeError, ValueError, IndexError):
+        return None
+    if not np.all(np.isfinite(J)):
+        return None  # the field itself says so
+    try:
+        _check_tensor(J)
+    except ValueError as exc:
+        return str(exc)
+    return None
 
 
 def _as_mat3(J: np.ndarray) -> Mat3:

@@ -21,9 +21,9 @@ from __future__ import annotations
 
 import math
 import re
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import Field, field_validator, model_validator
+from pydantic import AfterValidator, Field, field_validator, model_validator
 
 from vortexhub.core.config.base import StrictModel, check_finite
 
@@ -70,6 +70,17 @@ def folder_stem_problem(name: str) -> str | None:
 OUTPUT_MOVED = ("run.output was removed: the particle field's rate is engine.particles_every "
                 "(the logger records every field the engine publishes), the VTK rate is the "
                 "vtk plugin's config.every (plugins.<name>: {use: vtk, config: {every: N}})")
+
+
+def _plugin_name(name: str) -> str:
+    if not _PLUGIN_NAME.match(name):
+        raise ValueError(f"plugin name {name!r} must start with a letter or '_' and contain only "
+                         "letters, digits, '_' and '-'")
+    return name
+
+
+#: A key of ``plugins:`` (each bad one is its own problem, at ``plugins.<name>``).
+PluginName = Annotated[str, AfterValidator(_plugin_name)]
 
 
 class RunSettings(StrictModel):
@@ -226,7 +237,7 @@ class ScenarioSettings(StrictModel):
     description: str = ""
     run: RunSettings
     engine: dict[str, Any] | None = None
-    plugins: dict[str, dict[str, Any]] = Field(default_factory=dict)
+    plugins: dict[PluginName, dict[str, Any]] = Field(default_factory=dict)
     connect: list[ConnectionSettings] = Field(default_factory=list)
 
     @field_validator("plugins", "connect", mode="before")
@@ -235,15 +246,4 @@ class ScenarioSettings(StrictModel):
         """``plugins:`` or ``connect:`` with nothing under it means none."""
         if value is None:
             return {} if info.field_name == "plugins" else []
-        return value
-
-    @field_validator("plugins")
-    @classmethod
-    def _names(cls, value: dict[str, Any]) -> dict[str, Any]:
-        for name in value:
-            if not _PLUGIN_NAME.match(str(name)):
-                raise ValueError(
-                    f"plugin name {name!r} must start with a letter or '_' and contain only "
-                    "letters, digits, '_' and '-'"
-                )
         return value
