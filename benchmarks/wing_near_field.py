@@ -1,0 +1,159 @@
+"""Wing tips in the particle wake: elliptic, rectangular and tapered wings, near field off and on.
+
+Issue 13 item 1 (docs/theory_wing.md, "Wake near field"). Every case is an untwisted flat-plate
+wing (one chordwise panel, no polar, so the drag is induced only) of span 2 m at α = 4°,
+V = 10 m/s, steady start (``wake.shed_starting: false``), a step of a quarter root chord
+and enough steps for a wake of ``--spans`` spans (default 2). Printed per case and mode:
+
+- CL, against the same-mesh rigid-wake lattice (straight legs 1000 spans long,
+  ``lattice.with_straight_wake``) and against lifting-line theory ``2π α AR / (AR + 2)``;
+- span efficiency ``e = CL² / (π AR CD)`` (near-field Kutta–Joukowski drag, as the rigid
+  lattice's: 1.031 there for the elliptic wing at n = 40);
+- flatness of the spanwise loading, ``max |cl/CL_lattice_shape - 1|``: the particle run's
+  ``cl / CL`` against the rigid lattice's ``cl / CL`` over every strip but the outermost of
+  each tip (for the elliptic wing, where the lattice's own loading is flat within 0.35 %, the
+  figure is ``max |cl/CL - 1|``), and the tip strip's ``cl/CL`` for both;
+- particles at the end and wall time.
+
+Run::
+
+    python benchmarks/wing_near_field.py [CASE ...] [--modes off,chord] [--spans 2]
+        [--chord-fraction F] [--spacing-fraction F] [--max-per-step P] [--n 40]
+        [--spacing uniform|cosine]
+
+CASE: ``ell8`` ``ell4`` (elliptic AR 8, 4), ``rect8`` (rectangular AR 8), ``taper`` (taper 0.3,
+AR 8); default all. The first run compiles numba kernels (cached afterwards).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+
+import numpy as np
+
+from vortexhub.core.aero.forces import lattice_loads
+from vortexhub.core.aero.lattice import build_lattice, with_straight_wake
+from vortexhub.core.bus.scheduler import Bus
+from vortexhub.core.bus.time import to_ns
+from vortexhub.core.engine.node import AeroEngine
+from vortexhub.core.kinematics.frames import dcm_from_euler
+from vortexhub.plugins.monitors.aero import AeroMonitor
+
+B, V, RHO, ALPHA = 2.0, 10.0, 1.2, 4.0
+
+
+def surface(case: str, n: int, spacing: str | None) -> tuple[dict, float]:
+    """Surface block and aspect ratio of a case."""
+    if case in ("ell8", "ell4"):
+        ar = 8.0 if case == "ell8" else 4.0
+        s = {"planform": {"type": "elliptic", "span": B, "root_chord": 4 * B / (np.pi * ar)}}
+    elif case == "rect8":
+        ar = 8.0
+        s = {"span": B, "chord": B / ar}
+    elif case == "taper":
+        ar, lam = 8.0, 0.3
+        s = {"span": B, "chord": 2 * B / (ar * (1 + lam)), "taper": lam}
+    else:
+        raise SystemExit(f"unknown case {case!r}")
+    s.update({"n_span": n, "n_chord": 1})
+    if spacing:
+        s["spacing"] = spacing
+    return s, ar
+
+
+def engine_cfg(surf: dict, wake: dict) -> dict:
+    return {"rho": RHO, "state": {"v_N": [V, 0.0, 0.0], "euler_deg": [0.0, ALPHA, 0.0]},
+            "vehicle": {"surfaces": {"wing": surf}},
+            "wake": {"shed_starting": False, **wake},
+            "vpm": {"evaluator": {"mode": "auto"}}}
+
+
+def rigid_lattice(mesh, length: float = 1000 * B) -> tuple[float, float, np.ndarray]:
+    """CL, near-field CD and sectional cl of the same mesh with a straight rigid wake of
+    ``length`` [m] (default 1000 spans)."""
+    nodes = mesh.nodes_B @ dcm_from_euler([0.0, np.radians(ALPHA), 0.0]).T
+    lat = build_lattice([nodes], [mesh.name], [mesh.eta_nodes], [mesh.chord_strip], [True])
+    u = np.array([-V, 0.0, 0.0])
+    lw = with_straight_wake(lat, u, length)
+    g = np.linalg.solve(lw.normalwash_matrix(), -(lat.normal @ u))
+    loads = lattice_loads(lat, g, None, 0.0, u + lw.velocity(lat.bound_mid, g), RHO, None)
+    F = loads.force.sum(0)
+    q = 0.5 * RHO * V * V
+    return -F[2] / (q * mesh.area), -F[0] / (q * mesh.area), 2 * g / (V * mesh.chord_strip)
+
+
+def run_case(case: str, mode: str, n: int, spacing: str | None, spans: float,
+             near: dict) -> dict:
+    surf, ar = surface(case, n, spacing)
+    wake = {} if mode == "off" else {"near_field": {"mode": mode, **near}}
+    eng = AeroEngine("aero", engine_cfg(surf, wake))
+    mesh = eng.vehicle.surfaces[0].mesh
+    c_root = float(np.max(mesh.chord_strip))
+    dt = 0.25 * c_root / V
+    steps = int(np.ceil(spans * B / (V * dt)))
+    cfg = engine_cfg(surf, wake)
+    eng = AeroEngine("aero", cfg)
+    mon = AeroMonitor("monitor", {"plots": False, "csv": False})
+    t0 = time.perf_counter()
+    Bus([eng, mon], to_ns(dt), steps).run()
+    wall = time.perf_counter() - t0
+    CL = float(mon.history("aero/CL")[-1])
+    CD = float(mon.history("aero/CD")[-1])
+    cl = np.asarray(mon.spanwise("wing")["last"]["cl_span"])
+    CLr, CDr, clr = rigid_lattice(mesh)
+    CLw, CDw, _ = rigid_lattice(mesh, steps * V * dt)  # as long as the particle wake
+    inner = np.ones(n, bool)
+    inner[[0, -1]] = False
+    flat = float(np.max(np.abs((cl[inner] / CL) / (clr[inner] / CLr) - 1)))
+    flat_abs = float(np.max(np.abs(cl[inner] / CL - 1)))
+    llt = 2 * np.pi * np.radians(ALPHA) * ar / (ar + 2)
+    return {"case": case, "mode": mode, "AR": ar, "n": n, "steps": steps, "dt": dt,
+            "CL": CL, "CL_lat": CLr, "dCL_lat": CL / CLr - 1, "dCL_llt": CL / llt - 1,
+            "e": CL ** 2 / (np.pi * ar * CD), "e_lat": CLr ** 2 / (np.pi * ar * CDr),
+            "e_lat_L": CLw ** 2 / (np.pi * ar * CDw), "CL_lat_L": CLw,
+            "flat_vs_lat": flat, "flat": flat_abs, "tip": float(cl[-1] / CL),
+            "tip_lat": float(clr[-1] / CLr), "tip2": float(cl[-2] / CL),
+            "tip2_lat": float(clr[-2] / CLr),
+            "n_particles": int(eng.field.n),
+            "wall_s": wall}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("cases", nargs="*", default=["ell8", "ell4", "rect8", "taper"])
+    ap.add_argument("--modes", default="off,chord")
+    ap.add_argument("--spans", type=float, default=2.0)
+    ap.add_argument("--n", type=int, default=40)
+    ap.add_argument("--spacing", default=None)
+    ap.add_argument("--chord-fraction", type=float, default=None)
+    ap.add_argument("--spacing-fraction", type=float, default=None)
+    ap.add_argument("--max-per-step", type=int, default=None)
+    a = ap.parse_args()
+    near = {}
+    if a.chord_fraction is not None:
+        near["chord_fraction"] = a.chord_fraction
+    if a.spacing_fraction is not None:
+        near["spacing_fraction"] = a.spacing_fraction
+    if a.max_per_step is not None:
+        near["max_per_step"] = a.max_per_step
+    print(f"load {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs; near_field {near}",
+          flush=True)
+    hdr = ("case mode n steps | CL CL_lat dCL_lat dCL_llt | e e_lat e_lat_L | flat_vs_lat flat | "
+           "tip tip_lat tip2 tip2_lat | particles wall")
+    print(hdr)
+    for case in a.cases:
+        for mode in a.modes.split(","):
+            r = run_case(case, mode, a.n, a.spacing, a.spans, near)
+            print(f"{r['case']} {r['mode']} {r['n']} {r['steps']} | {r['CL']:.4f} "
+                  f"{r['CL_lat']:.4f} {100 * r['dCL_lat']:+.2f}% {100 * r['dCL_llt']:+.2f}% | "
+                  f"{r['e']:.3f} {r['e_lat']:.3f} {r['e_lat_L']:.3f} | "
+                  f"{100 * r['flat_vs_lat']:.2f}% "
+                  f"{100 * r['flat']:.2f}% | {r['tip']:.3f} {r['tip_lat']:.3f} "
+                  f"{r['tip2']:.3f} {r['tip2_lat']:.3f} | {r['n_particles']} "
+                  f"{r['wall_s']:.1f}s", flush=True)
+
+
+if __name__ == "__main__":
+    main()
