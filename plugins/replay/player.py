@@ -29,6 +29,7 @@ from vortexhub.core.bus.signal import Signal
 from vortexhub.core.bus.status import Status
 from vortexhub.core.bus.time import to_ns
 from vortexhub.core.config.base import StrictModel
+from vortexhub.core.config.scenario import MAX_TIME_NS
 
 _BUS_OWNED = "bus/health/"
 
@@ -40,7 +41,9 @@ class ReplayConfig(StrictModel):
     signals: list[str] = Field(min_length=1, description="recorded signal names or globs")
     rename: dict[str, str] = Field(default_factory=dict,
                                    description="recorded name -> name on the bus")
-    offset: float = Field(0.0, description="bus time t reads the record at t + offset [s]")
+    offset: float = Field(0.0, ge=-MAX_TIME_NS / 1e9, le=MAX_TIME_NS / 1e9,
+                          description="bus time t reads the record at t + offset [s] (within "
+                                      "the bus's int64 ns)")
     at_end: Literal["hold", "terminate"] = Field(
         "hold", description="past the last record: hold the last values, or end the run")
 
