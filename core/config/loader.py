@@ -239,6 +239,13 @@ def load_scenario(source: str | Path | Mapping, overrides: Sequence[str] = (), *
             problems.append(ConfigProblem(file, "", f"the file name is the run folder stem when "
                                                     f"neither run.name nor case is given, and "
                                                     f"it {why} (give run.name)"))
+    for i, conn in enumerate(top.connect if top is not None else []):
+        if conn.delay > top.run.n_steps:
+            where = ("connect", i, "delay")
+            problems.append(ConfigProblem(origin_of(where) or file, format_path(where),
+                                          f"must be at most the run's {top.run.n_steps} steps "
+                                          f"(got {conn.delay}: the input would never see the "
+                                          "output)"))
     tuning = _engine_tuning(raw)
     engine_tuning: dict = {}
     if isinstance(tuning, dict):

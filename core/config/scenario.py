@@ -28,6 +28,7 @@ from pydantic import AfterValidator, Field, field_validator, model_validator
 from vortexhub.core.config.base import StrictModel, check_finite
 
 __all__ = [
+    "MAX_DELAY",
     "MAX_NAME",
     "MAX_TIME_NS",
     "ConnectionSettings",
@@ -45,6 +46,9 @@ _PLUGIN_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_\-]*$")
 #: Longest run name (the run folder is ``<name>-<UTC stamp>``, 20 characters more).
 MAX_NAME = 100
 _STEM = re.compile(r"^\w[\w.+\-]*$")  # letters and digits of any script, _ . + -
+
+#: Longest delay of a connection [ticks] (the bus keeps a line of that many values).
+MAX_DELAY = 1_000_000
 
 #: Longest run [ns]: the bus counts time in int64 nanoseconds (about 292 years).
 MAX_TIME_NS = 2**63 - 1
@@ -214,14 +218,15 @@ class ConnectionSettings(StrictModel):
     to : str
         Input signal name (``vehicle/tilt/elevator``).
     delay : int
-        Delay in base ticks, >= 0; a delay of 1 or more breaks a feedthrough cycle.
+        Delay in base ticks, >= 0 and at most :data:`MAX_DELAY` (the bus holds one value per
+        tick of delay) and the run's steps; a delay of 1 or more breaks a feedthrough cycle.
     start : float or list, optional
         Value seen by ``to`` during the first ``delay`` ticks (default: the output's start).
     """
 
     source: str = Field(alias="from", min_length=1)
     to: str = Field(min_length=1)
-    delay: int = Field(0, ge=0)
+    delay: int = Field(0, ge=0, le=MAX_DELAY)
     start: float | list[Any] | None = None
 
     @field_validator("start")
