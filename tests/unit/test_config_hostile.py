@@ -1,9 +1,9 @@
 """Hostile scenarios (issue 18, items 1 and 2): refused at check, one line per problem, no
 traceback, nothing imported or written.
 
-The corpus is ``tests/data/bad_scenarios/*.yaml``: each file starts with one ``# expect: ...``
-comment per problem it must produce (the problem line, or its beginning where the rest names
-this machine's folders), in order. Every file goes through ``vortexhub check`` and
+The corpus is ``tests/data/bad_scenarios/*.yaml`` (100 files): each starts with one
+``# expect: ...`` comment per problem it must produce (the problem line, or its beginning where
+the rest names this machine's folders), in order. Every file goes through ``vortexhub check`` and
 ``vortexhub run`` (typer's CliRunner): exit 2, the header line, exactly the expected problem
 lines, each ``file: key.path: message``, no traceback and no run folder. A few more cases are
 built here (a UTF-16 file, a file over the size limit, folders and files on disk), and a few
@@ -74,7 +74,7 @@ def assert_refused(result, path: Path) -> None:
 
 
 def test_the_corpus_is_large_and_every_file_says_what_it_expects():
-    assert len(FILES) >= 70
+    assert len(FILES) >= 100
     for path in FILES:
         assert expected(path), f"{path.name} has no '# expect:' line"
 
