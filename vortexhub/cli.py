@@ -1,4 +1,4 @@
-"""The ``vortexhub`` command line: run, check, plugins, replay.
+"""The ``vortexhub`` command line: run, check, plugins, replay, fmu-info.
 
 Exit codes: 0 run finished OK, WARNING or TERMINATE (or check passed); 1 run FAILED; 2 the
 scenario has problems (listed one per line on stderr, nothing was run); 130 interrupted.
@@ -23,6 +23,7 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 from rich.table import Table
 
 import vortexhub
+from vortexhub.fmu_info import fmu_info
 
 app = typer.Typer(
     name="vortexhub",
@@ -323,6 +324,9 @@ def replay(
     code = replay_command(file, csv=_split(csv), plot=_split(plot), vtk=times, start=start,
                           end=end, out=out)
     raise typer.Exit(int(code or 0))
+
+
+app.command("fmu-info")(fmu_info)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -2,10 +2,11 @@
 checkpoints and a test harness.
 
 What lives here is generic co-simulation machinery: it knows nothing of aerodynamics, of any
-plugin or of any file format beyond its own checkpoint pickle. It may import numpy and the
-standard library only (never ``vortexhub.core`` rooms above it, ``plugins``, ``adapters`` or
-top-level ``vortexhub`` modules). The protocol's rules are in :mod:`vortexhub.core.bus.plugin`,
-the master algorithm in :mod:`vortexhub.core.bus.scheduler`.
+plugin or of any file format beyond its own checkpoint pickle. It may import numpy, the
+standard library and the leaf module :mod:`vortexhub.core.units` (unit algebra) only; never
+other ``vortexhub.core`` rooms, ``plugins``, ``adapters`` or top-level ``vortexhub`` modules.
+The protocol's rules are in :mod:`vortexhub.core.bus.plugin`, the master algorithm in
+:mod:`vortexhub.core.bus.scheduler`.
 """
 
 from vortexhub.core.bus.graph import Connection

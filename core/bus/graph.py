@@ -9,8 +9,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from vortexhub.core.bus.plugin import PluginSpec, Role
 from vortexhub.core.bus.signal import Signal
+from vortexhub.core.units import same
 
 
 @dataclass(frozen=True)
@@ -62,7 +65,8 @@ class Wiring:
 
 
 def _units_equal(a: str, b: str) -> bool:
-    return a.replace(" ", "") == b.replace(" ", "")
+    """Same unit algebraically (``N*m`` is ``m*N``, ``N`` is not ``kN``)."""
+    return same(a, b)
 
 
 def resolve(specs: dict[str, PluginSpec], connections: list[Connection]) -> Wiring:
@@ -124,6 +128,11 @@ def resolve(specs: dict[str, PluginSpec], connections: list[Connection]) -> Wiri
                 problems.append(f"unit mismatch: '{src_name}' [{src.unit}] of "
                                 f"'{producers[src_name]}' feeds '{sig.name}' [{sig.unit}] of "
                                 f"'{name}'")
+            if np.dtype(sig.dtype) == np.bool_ and np.dtype(src.dtype) != np.bool_:
+                problems.append(f"type mismatch: '{src_name}' ({src.dtype}) of "
+                                f"'{producers[src_name]}' feeds the boolean input '{sig.name}' "
+                                f"of '{name}' (give a boolean signal, or a threshold where the "
+                                "consumer offers one)")
             if not sig.shape_matches(src.shape):
                 problems.append(f"shape mismatch: '{src_name}' {src.shape} of "
                                 f"'{producers[src_name]}' feeds '{sig.name}' {sig.shape} of "

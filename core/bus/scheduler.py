@@ -320,8 +320,11 @@ class Bus:
                 err = PluginError(name, "finalize", self.tick, self.tick * self.dt_ns, exc)
                 err.__cause__ = exc
                 self.errors.append(err)
+                first = self.messages.get(name, "") if self.status.get(name) == Status.FAILED \
+                    else ""
                 self.status[name] = Status.FAILED
-                self.messages[name] = str(err)
+                # the root cause stays first: a finalize error after a failure is appended
+                self.messages[name] = f"{first}; then {err}" if first else str(err)
         self._set_up = []
 
     # ------------------------------------------------------------------ checkpoints

@@ -128,6 +128,8 @@ class FMUPlugin(Plugin):
         inputs = []
         for signal, links in self._groups(self.config.inputs).items():
             kinds = {_kind(info.variables[lk.var].type) for lk in links}
+            if any(lk.entry.threshold is not None for lk in links):
+                kinds = {"real"}  # a thresholded Boolean input reads a number
             inputs.append(Signal(signal, self._bus_unit(links), self._shape(links),
                                  _DTYPES[kinds.pop()] if len(kinds) == 1 else "float64",
                                  frame=frame_of(signal),

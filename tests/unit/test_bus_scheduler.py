@@ -236,3 +236,40 @@ class Grower(Plugin):
 def test_harness_keeps_variable_length_outputs_per_tick():
     res = drive(Grower("g"), steps=2)
     assert [a.shape for a in res.outputs["cloud/x"]] == [(0, 3), (1, 3), (2, 3)]
+
+
+def test_units_are_compared_algebraically():
+    """``N*m`` feeds ``m*N`` (same unit, reference: core/units.py); ``N`` does not feed ``kN``."""
+    class Src(Counter):
+        def __init__(self, name, unit):
+            super().__init__(name, "src/m")
+            self.unit = unit
+
+        def spec(self):
+            return PluginSpec(outputs=[Signal("src/m", self.unit)], feedthrough=False)
+
+    Bus([Src("src", "N*m"), Gain("g", "src/m", "g/y", unit="m*N")], 1, 2).build()
+    with pytest.raises(BusBuildError, match=r"unit mismatch: 'src/m' \[N\] of 'src' feeds "
+                                            r"'src/m' \[kN\] of 'g'"):
+        Bus([Src("src", "N"), Gain("g", "src/m", "g/y", unit="kN")], 1, 2).build()
+
+
+def test_a_float_signal_on_a_boolean_input_is_a_wiring_problem():
+    class Flag(Gain):
+        def spec(self):
+            return PluginSpec(inputs=[Signal("src/n", dtype="bool")], outputs=[])
+
+    with pytest.raises(BusBuildError, match=r"type mismatch: 'src/n' \(float64\) of 'src' "
+                                            "feeds the boolean input 'src/n' of 'f'"):
+        Bus([Counter("src"), Flag("f", "src/n", "f/y")], 1, 2).build()
+
+
+def test_the_root_cause_stays_first_when_finalize_also_fails():
+    class Both(Counter):
+        def finalize(self, reason):
+            raise RuntimeError("cleanup failed too")
+
+    report = Bus([Both("src", fail_at=1)], 1, 4).run()
+    msg = report.plugins["src"].message
+    assert report.status == Status.FAILED
+    assert msg.index("boom") < msg.index("cleanup failed too")

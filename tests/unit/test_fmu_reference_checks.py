@@ -15,7 +15,7 @@ import pytest
 from pydantic import ValidationError
 
 from vortexhub.adapters.fmi_model import UnitDefinition
-from vortexhub.core.bus import Bus, Plugin, PluginSpec, Signal, Status
+from vortexhub.core.bus import Bus, BusBuildError, Plugin, PluginSpec, Signal, Status
 from vortexhub.fmu_info import describe, fmu_info, format_info
 from vortexhub.plugins.fmu import units
 from vortexhub.plugins.fmu.config import FMUConfig
@@ -252,11 +252,10 @@ def test_boolean_inputs_take_bool_signals_or_an_explicit_threshold():
     step = {"type": "step", "t_step": 0.15, "before": 0.0, "after": 0.4}  # a time function
     assert loop({"function": step}, "bool", [True] * 4)[1] == [False, False, True, True]
     assert loop({"function": step, "threshold": 0.5}, "bool", [True] * 4)[1] == [False] * 4
-    report, _ = loop("src/x", "float64", [0.2, 0.7, 0.5, 1.0])
-    assert report.status == Status.FAILED
-    assert report.errors[0].__cause__.args[0] == (
-        "plugin 'ft': bus signal 'src/x' (float64) feeds a Boolean FMU input: publish a bool "
-        "signal or give `threshold:` (true where the value is above it)")
+    # a float signal on a Boolean input without threshold: a wiring problem at build (check)
+    with pytest.raises(BusBuildError, match="type mismatch: 'src/x' \\(float64\\) of 'src' "
+                                            "feeds the boolean input 'src/x' of 'ft'"):
+        loop("src/x", "float64", [0.2, 0.7, 0.5, 1.0])
 
 
 @needs_ref
