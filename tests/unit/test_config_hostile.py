@@ -12,7 +12,6 @@ corpus files also go through the installed command in a subprocess.
 
 from __future__ import annotations
 
-import inspect
 import os
 import shutil
 import subprocess
@@ -301,8 +300,6 @@ def test_cli_refuses_a_non_empty_out_before_running(tmp_path):
         run_scenario(load_scenario(scenario), out=old)
 
 
-@pytest.mark.skipif("force" not in inspect.signature(run_scenario).parameters,
-                    reason="run_scenario has no force= yet (the lead wires it: requests-H10)")
 def test_force_writes_into_a_non_empty_out(tmp_path):
     scenario, old = _old_run_folder(tmp_path, log=True)
     result = runner.invoke(app, ["run", str(scenario), "-q", "--out", str(old), "--force"])
