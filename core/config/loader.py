@@ -292,8 +292,12 @@ def load_scenario(source: str | Path | Mapping, overrides: Sequence[str] = (), *
         model = getattr(cls, "Config", None) if cls is not None else None
         config: Any = settings.config
         if isinstance(model, type) and issubclass(model, BaseModel):
+            # the run's base step [s] and the plugin's period [ticks] (the scenario's, else
+            # PluginSpec's default 1), for checks of a plugin's own step (an FMU's)
+            plugin_context = {**context, "run_dt": top.run.dt if top is not None else None,
+                              "plugin_period": settings.period or 1}
             config, found = _validate_block(model, settings.config, config_prefix, file,
-                                            origin_of, context)
+                                            origin_of, plugin_context)
             problems += found
         elif cls is not None and settings.config:
             problems.append(ConfigProblem(origin_of(config_prefix) or file,

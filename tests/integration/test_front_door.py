@@ -144,3 +144,13 @@ def test_lattice_matrix_frame_comes_from_the_engine_config(tmp_path):
     sim.start()
     assert sim.bus.plugins["aero"].coupling.matrix_frame == "B"
     sim.finish()
+
+
+def test_check_finds_an_fmu_step_that_does_not_fit_the_run():
+    """The loader gives plugin configs the run's dt and their period: the FMU's ``step`` is
+    checked before the run (it was found only at setup)."""
+    with pytest.raises(vortexhub.ConfigError, match=r"plugins\.ctrl\.config: step: config step "
+                                                    r"= 0\.02 s but the plugin runs every 1 "):
+        vortexhub.check("glider_pitch_hold", ["plugins.ctrl.config.step=0.02"])
+    vortexhub.check("glider_pitch_hold", ["plugins.ctrl.config.step=0.016",
+                                          "plugins.ctrl.period=2"])
