@@ -97,8 +97,10 @@ def run_case(case: str, mode: str, n: int, spacing: str | None, spans: float,
     eng = AeroEngine("aero", cfg)
     mon = AeroMonitor("monitor", {"plots": False, "csv": False})
     t0 = time.perf_counter()
-    Bus([eng, mon], to_ns(dt), steps).run()
+    report = Bus([eng, mon], to_ns(dt), steps).run()
     wall = time.perf_counter() - t0
+    if report.errors:
+        raise RuntimeError(f"{case} {mode} {near}: " + "; ".join(map(str, report.errors)))
     CL = float(mon.history("aero/CL")[-1])
     CD = float(mon.history("aero/CD")[-1])
     cl = np.asarray(mon.spanwise("wing")["last"]["cl_span"])
@@ -145,7 +147,11 @@ def main() -> None:
     print(hdr)
     for case in a.cases:
         for mode in a.modes.split(","):
-            r = run_case(case, mode, a.n, a.spacing, a.spans, near)
+            try:
+                r = run_case(case, mode, a.n, a.spacing, a.spans, near)
+            except RuntimeError as exc:
+                print(f"{case} {mode} failed: {exc}", flush=True)
+                continue
             print(f"{r['case']} {r['mode']} {r['n']} {r['steps']} | {r['CL']:.4f} "
                   f"{r['CL_lat']:.4f} {100 * r['dCL_lat']:+.2f}% {100 * r['dCL_llt']:+.2f}% | "
                   f"{r['e']:.3f} {r['e_lat']:.3f} {r['e_lat_L']:.3f} | "
