@@ -14,6 +14,7 @@ import datetime as _dt
 import json
 import logging
 import math
+import os
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -189,7 +190,17 @@ def summary_of(scenario: Scenario, report: RunReport, figures: dict, failures: d
 
 
 def write_summary(run_dir: Path, summary: dict) -> Path:
-    """Write ``summary.json`` (strict JSON, indented) and return its path."""
+    """Write ``summary.json`` (strict JSON, indented) atomically and return its path.
+
+    The text goes to ``summary.json.tmp`` first and replaces ``summary.json`` in one rename, so
+    a failure while writing (disk full) never leaves a truncated summary.
+    """
     path = run_dir / "summary.json"
-    path.write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n", encoding="utf-8")
+    tmp = path.with_name(path.name + ".tmp")
+    text = json.dumps(summary, indent=2, allow_nan=False) + "\n"
+    try:
+        tmp.write_text(text, encoding="utf-8")
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
     return path
