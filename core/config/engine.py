@@ -82,7 +82,9 @@ class NearFieldSettings(StrictModel):
     spacing_fraction : float, optional
         f_s: largest trailing core over the local strip width [1] (default: no such cap).
     max_per_step : int
-        Most trailing particles per node and step [1].
+        Most trailing particles per node and step [1]; also bounds the cores from below
+        (σ >= overlap · |d| / max_per_step): cores under ~V dt/16 made the particles' explicit
+        step unstable (measured, docs/theory_wing.md).
     """
 
     mode: Literal["off", "chord"] = "off"
