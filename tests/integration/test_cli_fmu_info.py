@@ -9,7 +9,8 @@ from typer.testing import CliRunner
 
 from vortexhub.cli import app
 
-REF = Path(os.environ.get("VORTEXHUB_REFERENCE_FMUS", "/work/shared/reference_fmus"))
+REF = Path(os.environ.get("VORTEXHUB_REFERENCE_FMUS",
+                          Path(__file__).resolve().parents[3] / "shared" / "reference_fmus"))
 DAHLQUIST = REF / "fmi3" / "Dahlquist.fmu"
 
 
