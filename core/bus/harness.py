@@ -70,6 +70,18 @@ class Recorder(Plugin):
     def do_step(self, t_ns, dt_ns):
         self._tick += 1
 
+    @property
+    def rows(self) -> list[dict[str, np.ndarray]]:
+        """The records by tick: one ``{signal: value}`` per recorded tick."""
+        return [{k: v[i] for k, v in self.records.items()} for i in range(len(self.ticks))]
+
+    def checkpoint(self):
+        """Its tick; what it recorded stays with this run (a restored run records afresh)."""
+        return self._tick
+
+    def restore(self, state) -> None:
+        self._tick = int(state)
+
 
 @dataclass
 class HarnessResult:

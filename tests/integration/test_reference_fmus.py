@@ -25,6 +25,7 @@ import pytest
 from pydantic import ValidationError
 
 from vortexhub.core.bus import Bus, Plugin, PluginSpec, Signal, Status
+from vortexhub.core.bus.harness import Recorder
 from vortexhub.plugins.fmu.config import FMUConfig
 from vortexhub.plugins.fmu.plugin import FMUPlugin
 
@@ -106,33 +107,6 @@ class Source(Plugin):
         self.k = state
 
 
-class Tape(Plugin):
-    """Records the given signals at every tick."""
-
-    def __init__(self, name, signals):
-        super().__init__(name)
-        self.signals = signals
-
-    def spec(self):
-        return PluginSpec(inputs=self.signals)
-
-    def initialize(self, t_ns):
-        self.rows = []
-
-    def set_inputs(self, values):
-        self.now = {s.name: np.array(values[s.name]) for s in self.signals}
-
-    def get_outputs(self):
-        self.rows.append(self.now)
-        return {}
-
-    def checkpoint(self):
-        return None
-
-    def restore(self, state):
-        pass
-
-
 def _path(version: int, name: str) -> Path:
     return REF / f"fmi{version}" / f"{name}.fmu"
 
@@ -146,7 +120,7 @@ def _run_on_bus(version, name, step, steps, starts, inputs):
                             "outputs": {n: f"ref/{n}" for n in outs}})
     spec = fmu.spec()
     shapes = {n: info.variables[n].shape for n in inputs}
-    tape = Tape("tape", [Signal(s.name, s.unit, s.shape, s.dtype) for s in spec.outputs])
+    tape = Recorder("tape", [Signal(s.name, s.unit, s.shape, s.dtype) for s in spec.outputs])
     plugins = ([Source("src", inputs, shapes)] if inputs else []) + [fmu, tape]
     bus = Bus(plugins, round(step * 1e9), steps)
     report = bus.run()
@@ -275,7 +249,7 @@ def test_checkpoint_step_restore_step_with_array_variables():
     inputs = CASES[3, "StateSpace"][3]
     fmu = FMUPlugin("ss", {"fmu": str(_path(3, "StateSpace")), "start_values": {
         "x0": [1.0, -1.0, 0.5]}, "inputs": {"u": "src/u"}, "outputs": {"y": "ref/y"}})
-    tape = Tape("tape", [Signal("ref/y", "1", (3,))])
+    tape = Recorder("tape", [Signal("ref/y", "1", (3,))])
     bus = Bus([Source("src", inputs, {"u": (3,)}), fmu, tape], 100_000_000, 40)
     def ten_ticks():
         for _ in range(10):
