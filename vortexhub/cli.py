@@ -137,36 +137,32 @@ def run(config: ConfigArg,
         ) -> None:
     """Run a scenario and write its run folder (summary.json, run.mcap, ...)."""
     from vortexhub.core.bus.checkpoint import CheckpointError
-    from vortexhub.core.config import ConfigError, load_scenario
-    from vortexhub.rundir import check_out_dir
-    from vortexhub.runner import run_scenario
+    from vortexhub.core.config import ConfigError
+    from vortexhub.simulation import Simulation
 
-    try:
-        scenario = load_scenario(config, set_ or [])
-        if out is not None:
-            check_out_dir(out, force)
-    except ConfigError as exc:
-        _report_problems(exc)
-        raise typer.Exit(EXIT_CONFIG) from None
-    options = {"checkpoint_every": checkpoint_every, "restart": restart}
-    if force:  # Simulation/run_scenario pass it to make_run_dir(..., force=)
-        options["force"] = True
-    handler = RichHandler(console=err_console, show_time=False, show_path=False,
-                          level=logging.WARNING)
-    logging.getLogger("vortexhub").addHandler(handler)
-    try:
-        if quiet:
-            result = run_scenario(scenario, out, **options)
-        else:
-            console.print(f"[bold]{scenario.case}[/]: {scenario.run.n_steps} steps of "
-                          f"{scenario.run.dt:g} s, plugins: {', '.join(scenario.plugins)}")
-            with RichProgress(scenario.run.n_steps, console) as bar:
-                result = run_scenario(scenario, out, progress=bar, **options)
+    try:  # every check (scenario, wiring, --out, --restart) before the progress bar
+        sim = Simulation(config, set_ or [], out=out, checkpoint_every=checkpoint_every,
+                         restart=restart, force=force)
     except ConfigError as exc:
         _report_problems(exc)
         raise typer.Exit(EXIT_CONFIG) from None
     except CheckpointError as exc:
         _say(f"[bold red]cannot restart[/]: {escape(str(exc))}", err_console)
+        raise typer.Exit(EXIT_CONFIG) from None
+    scenario = sim.scenario
+    handler = RichHandler(console=err_console, show_time=False, show_path=False,
+                          level=logging.WARNING)
+    logging.getLogger("vortexhub").addHandler(handler)
+    try:
+        if quiet:
+            result = sim.run()
+        else:
+            console.print(f"[bold]{scenario.case}[/]: {scenario.run.n_steps} steps of "
+                          f"{scenario.run.dt:g} s, plugins: {', '.join(scenario.plugins)}")
+            with RichProgress(scenario.run.n_steps, console) as bar:
+                result = sim.run(progress=bar)
+    except ConfigError as exc:  # the default run folder could not be made
+        _report_problems(exc)
         raise typer.Exit(EXIT_CONFIG) from None
     finally:
         logging.getLogger("vortexhub").removeHandler(handler)

@@ -16,11 +16,12 @@ Two things make the small dense solve (~100 to ~1000 unknowns) cheap in the engi
 - **Reuse.** :class:`LatticeSystem` keeps the LU factors while the matrix's inputs are the
   same, bit for bit (:func:`lattice_key`): the matrix would then be the same, so reusing its
   factors changes nothing, not even the last bit. The caller chooses the frame the matrix is
-  assembled in (``SurfaceCoupling(matrix_frame=...)``): in ``N`` (default) the inputs hold
+  assembled in (``engine.lattice.matrix_frame``): in ``N`` (default) the inputs hold
   for a vehicle at rest in a wind; in body axes ``B`` (the influence matrix is invariant under
   the rigid motion of the lattice) they hold for every rigid vehicle whose tilting systems do
-  not move, but Γ then differs from the ``N`` assembly in the last bits (see
-  ``SurfaceCoupling``).
+  not move, but Γ then differs from the ``N`` assembly in the last bits (measured on
+  the swept wing, 40 steps: figures move by ~1e-8 relative, visible at 6 digits only in
+  noise-level figures such as final_CY; so ``N`` is the default).
 """
 
 from __future__ import annotations

@@ -373,8 +373,8 @@ class Bus:
         Call after ``start()``; the next ``step()`` computes tick ``state["tick"]`` exactly as
         the checkpointed run would have. Observers without a checkpoint keep their fresh state
         (they record from this tick on). To continue a run: ``start(); restore(state)``,
-        then ``step()`` while ``tick <= steps`` and no stop was requested, then
-        ``finalize(reason)``.
+        then ``step()`` while not ``done``, then ``close(wall0)``
+        (:class:`vortexhub.simulation.Simulation` does this for ``--restart``).
 
         Raises
         ------

@@ -24,6 +24,8 @@ The surface part lives in :mod:`vortexhub.core.engine.surfaces`.
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 
 from vortexhub.core.bus import Plugin, PluginSpec, SetupContext, Signal
@@ -105,6 +107,7 @@ class AeroEngine(Plugin):
             self.coupling = SurfaceCoupling(self.vehicle, c.wake, c.lattice, c.freestream_N,
                                             self.solver)
         self._figures: dict = {}
+        self._axes = self._state_k = None  # wind axes and state of the last solve
         self._solved_tick = -1
         self._driven = {name: name in ctx.connected for name in STATE_INPUTS}
 
@@ -142,12 +145,12 @@ class AeroEngine(Plugin):
         tilts = {s.name: float(self._inputs.get(f"vehicle/tilt/{s.name}", 0.0))
                  for s in self.vehicle.tilting}
         dt = to_s(self.ctx.dt_ns * self.ctx.period)
-        res = self.coupling.solve(to_s(self._t_ns), dt, state, tilts, rho=self._rho())
-        axes = wind_axes(state, np.asarray(self.config.freestream_N), self._rho(),
-                         self.config.reference_speed)
+        rho, u_inf_N = self._rho(), np.asarray(self.config.freestream_N)
+        res = self.coupling.solve(to_s(self._t_ns), dt, state, tilts, rho=rho)
+        axes = wind_axes(state, u_inf_N, rho, self.config.reference_speed)
         self._figures = vehicle_figures(self.vehicle, state, res.lattice, res.gamma, res.loads,
                                         axes)
-        airspeed = float(np.linalg.norm(state.v_N - np.asarray(self.config.freestream_N)))
+        airspeed = float(np.linalg.norm(state.v_N - u_inf_N))
         self._figures.update({"aero/position_N": state.position_N, "aero/q_NB": state.q_NB,
                               "aero/airspeed": airspeed, "aero/alpha": axes.alpha,
                               "aero/beta": axes.beta})
@@ -195,8 +198,6 @@ class AeroEngine(Plugin):
         the state and wind axes of that solve. The vehicle, the settings and the freestream
         come from the config; a restored engine must have been ``setup()`` with the same one.
         """
-        import copy
-
         return {
             "tick": self._tick, "t_ns": self._t_ns, "solved_tick": self._solved_tick,
             "solver": self.solver.checkpoint(),
@@ -204,13 +205,11 @@ class AeroEngine(Plugin):
             "published": None if self._published is None else self._published.copy(),
             "inputs": {k: np.array(v) for k, v in self._inputs.items()},
             "figures": copy.deepcopy(self._figures),
-            "solve": copy.deepcopy((getattr(self, "_axes", None), getattr(self, "_state_k", None))),
+            "solve": copy.deepcopy((self._axes, self._state_k)),
         }
 
     def restore(self, state: dict) -> None:
         """Set a set-up engine to a state of :meth:`checkpoint` (the field in place)."""
-        import copy
-
         self._tick, self._t_ns = int(state["tick"]), int(state["t_ns"])
         self._solved_tick = int(state["solved_tick"])
         self.solver.restore(state["solver"])
@@ -220,6 +219,4 @@ class AeroEngine(Plugin):
         self._published = None if pub is None else np.array(pub)
         self._inputs = {k: np.array(v) for k, v in state["inputs"].items()}
         self._figures = copy.deepcopy(state["figures"])
-        axes, st = copy.deepcopy(state["solve"])
-        if axes is not None:
-            self._axes, self._state_k = axes, st
+        self._axes, self._state_k = copy.deepcopy(state["solve"])

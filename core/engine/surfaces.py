@@ -27,6 +27,7 @@ are removed and the wake is trimmed to ``max_length``.
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 
 import numpy as np
@@ -82,31 +83,17 @@ class SurfaceCoupling:
     wake : WakeSettings
         Shedding (``engine.wake``).
     lattice : LatticeSettings
-        Vortex-lattice solve (``engine.lattice``).
+        Vortex-lattice solve (``engine.lattice``), including ``matrix_frame``, the frame the
+        influence matrix is assembled in for the reuse of its LU factors
+        (:mod:`vortexhub.core.aero.lattice_solve`).
     freestream_N : (3,) array-like
         Uniform wind [m/s] (``engine.freestream_N``, the one the solver convects with).
     solver : vortexhub.core.vpm.solver.VPMSolver
         Its ``field`` receives the shed particles.
-    matrix_frame : {"N", "B"}
-        ``engine.lattice.matrix_frame`` (default: ``lattice.matrix_frame``). Frame the influence
-        matrix is assembled in; its LU factors are reused while its inputs
-        in that frame are unchanged, bit for bit (:mod:`vortexhub.core.aero.lattice_solve`).
-        ``"N"`` (default) reuses them only where the lattice does not move in N (a vehicle at
-        rest in a wind), so Γ is exactly what a fresh solve gives. ``"B"`` reuses them for a
-        rigid vehicle whose tilting systems hold still (one factorisation per closure state),
-        but Γ changes in the last bits: measured on the swept wing (40 steps), figures move by
-        ~1e-8 relative, which shows at 6 digits only in noise-level figures (one exactly-zero
-        particle not shed, n_particles 8040 -> 8039; final_CY -2.84e-9 -> -2.50e-9;
-        CL_std_last_10pct 9.54903e-6 -> 9.54886e-6). After the one-BLAS-thread fix the
-        assembly and factorisation cost ~0.7 ms per step, so ``"N"`` is the default.
     """
 
     def __init__(self, vehicle: Vehicle, wake: WakeSettings, lattice: LatticeSettings,
-                 freestream_N, solver, matrix_frame: str | None = None):
-        matrix_frame = lattice.matrix_frame if matrix_frame is None else matrix_frame
-        if matrix_frame not in ("N", "B"):
-            raise ValueError(f"matrix_frame must be 'N' or 'B', got {matrix_frame!r}")
-        self.matrix_frame = matrix_frame
+                 freestream_N, solver):
         self.vehicle = vehicle
         self.wake = wake
         self.lattice_settings = lattice
@@ -122,9 +109,15 @@ class SurfaceCoupling:
         self.gamma_prev: np.ndarray | None = None
         self.nodes_prev: list[np.ndarray] | None = None
         self.last: SurfaceStep | None = None
+        self._pending: tuple | None = None
         self.system = LatticeSystem()
         ref = vehicle.reference
         self.sigma_surface = wake.sigma_surface or 0.05 * ref.span
+
+    @property
+    def matrix_frame(self) -> str:
+        """Frame the influence matrix is assembled in (``engine.lattice.matrix_frame``)."""
+        return self.lattice_settings.matrix_frame
 
     def lattice(self, nodes: list[np.ndarray]) -> Lattice:
         """Lattice of node arrays (one per surface, vehicle order)."""
@@ -266,17 +259,11 @@ class SurfaceCoupling:
         and node positions of the previous solve (for the kinematic velocity, the wake gap
         and the shedding of step 3), the last solve (embedded as static particles in step 7)
         and the pending update. The particle field is the solver's, checkpointed there."""
-        import copy
-
         return copy.deepcopy({"gamma_prev": self.gamma_prev, "nodes_prev": self.nodes_prev,
-                              "last": self.last, "pending": getattr(self, "_pending", None)})
+                              "last": self.last, "pending": self._pending})
 
     def restore(self, state: dict) -> None:
         """Set the coupling's memory to a state of :meth:`checkpoint`."""
-        import copy
-
         state = copy.deepcopy(state)
         self.gamma_prev, self.nodes_prev = state["gamma_prev"], state["nodes_prev"]
-        self.last = state["last"]
-        if state["pending"] is not None:
-            self._pending = state["pending"]
+        self.last, self._pending = state["last"], state["pending"]

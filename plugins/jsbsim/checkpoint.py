@@ -10,11 +10,8 @@ numbers per step) with the plugin's own attributes, and a restore replays it on 
 initialised FDM of the new run (JSBSim runs a few hundred thousand steps a second, so this
 costs little next to the aero engine).
 
-Wiring into :class:`vortexhub.plugins.jsbsim.plugin.JSBSimPlugin` (three lines)::
-
-    setup:      self.fdm = Journal(JSBSimBody(...))
-    def checkpoint(self): return checkpoint(self)
-    def restore(self, state): restore(self, state)
+:class:`vortexhub.plugins.jsbsim.plugin.JSBSimPlugin` wraps its FDM in a :class:`Journal` at
+setup and delegates ``checkpoint()`` / ``restore()`` to the functions here.
 """
 
 from __future__ import annotations
@@ -76,12 +73,7 @@ class Journal:
 
 def checkpoint(plugin) -> dict:
     """The plugin's state as plain data: the FDM's journal and the plugin's attributes."""
-    fdm = getattr(plugin, "fdm", None)
-    if not isinstance(fdm, Journal):
-        raise NotImplementedError(f"plugin '{plugin.name}' (jsbsim): its FDM is not wrapped "
-                                  "in plugins.jsbsim.checkpoint.Journal, so its state cannot "
-                                  "be saved (JSBSim has no exact state save of its own)")
-    return {"calls": copy.deepcopy(fdm.calls),
+    return {"calls": copy.deepcopy(plugin.fdm.calls),
             "attributes": copy.deepcopy({k: getattr(plugin, k) for k in _ATTRIBUTES
                                          if hasattr(plugin, k)})}
 
@@ -92,13 +84,11 @@ def restore(plugin, state: dict) -> None:
     Raises
     ------
     NotImplementedError
-        If the plugin's FDM has stepped already (JSBSim cannot be rewound) or is not wrapped.
+        If the plugin's FDM has stepped already (JSBSim cannot be rewound).
     RuntimeError
         If the replayed state differs from the saved one (another model or JSBSim build).
     """
-    fdm = getattr(plugin, "fdm", None)
-    if not isinstance(fdm, Journal):
-        checkpoint(plugin)  # raises the NotImplementedError that names the plugin
+    fdm = plugin.fdm
     if fdm.calls:
         raise NotImplementedError(f"plugin '{plugin.name}' (jsbsim): JSBSim cannot be rewound; "
                                   "restore into a freshly started run of the scenario")

@@ -71,8 +71,8 @@ class McapLogConfig(StrictModel):
     every: dict[str, Annotated[int, Field(ge=1)]] = Field(default_factory=dict,
                                   description="glob -> log every N ticks (first match wins)")
     geometry_every: int = Field(1, ge=1, description="ticks between /tf and lifting lines")
-    transforms: bool = Field(True, description="write /tf: vehicle/position_N, q_NB, else the "
-                             "engine's flown engine.state")
+    transforms: bool = Field(True, description="write /tf from the engine's flown pose "
+                             "(aero/position_N, q_NB), else vehicle/position_N, q_NB")
     compression: Literal["zstd", "lz4", "none"] = "zstd"
     chunk_size: int = Field(64 * 1024, ge=1024, description="uncompressed chunk size [bytes]")
     flush_every: int = Field(0, ge=0, description="also close a chunk every N ticks (0: off)")
@@ -244,12 +244,12 @@ class McapLogger(Observer):
             if v is None:
                 continue
             if ch.kind == "particles":
-                if self._same_cloud(v):
-                    continue
+                if _same(v, self._last_cloud):
+                    continue  # the field the engine holds between publications
                 self._last_cloud = v
                 w.write_json(ch.cid, t, codec.point_cloud(t, v))
             elif ch.kind == "lines":
-                if self._last_lines is not None and _same(v, self._last_lines):
+                if _same(v, self._last_lines):
                     continue  # latched: the viewer keeps the entity (lifetime 0) until it moves
                 self._last_lines = v
                 w.write_json(ch.cid, t, codec.scene_lines(t, v))
@@ -271,23 +271,12 @@ class McapLogger(Observer):
             if self.config.flush_every and self._ticks_seen % self.config.flush_every == 0:
                 w.flush()
 
-    def _same_cloud(self, v: np.ndarray) -> bool:
-        """True if ``v`` is the particle field logged last (not a new publication).
-
-        The engine holds its last field between publications; the bus hands the values on
-        as read-only arrays, so the same object, or an equal array of the same shape, is that
-        field again. The comparison stops at the first differing value (O(N) at worst, far
-        below the cost of the step that made the field).
-        """
-        last = self._last_cloud
-        return last is not None and _same(v, last)
-
     # ------------------------------------------------------------------ end of run
     def on_summary(self, summary: Mapping[str, Any]) -> None:
         """Store the run's summary (``summary.json``) to be written at finalize.
 
-        Its ``config`` (the resolved scenario) becomes ``vortexhub.scenario`` and
-        ``scenario.json``; the whole summary ``vortexhub.summary`` and ``summary.json``.
+        The whole summary becomes ``vortexhub.summary`` and ``summary.json``; its ``config``
+        becomes ``vortexhub.scenario`` where no ``run/config`` resource gave it at setup.
         """
         self._summary = dict(summary)
 
@@ -321,9 +310,12 @@ class McapLogger(Observer):
             self._w.close()
 
 
-def _same(v: np.ndarray, last: np.ndarray) -> bool:
-    """The same object, or an equal array of the same shape (stops at the first difference)."""
-    return v is last or (v.shape == last.shape and np.array_equal(v, last))
+def _same(v: np.ndarray, last: np.ndarray | None) -> bool:
+    """Whether ``v`` is the value logged last: the same object, or an equal array of the same
+    shape (the bus hands on copies; the comparison stops at the first difference, O(N) at
+    worst, far below the cost of the step that made the value)."""
+    return last is not None and (v is last or (v.shape == last.shape
+                                               and np.array_equal(v, last)))
 
 
 def _version() -> str:

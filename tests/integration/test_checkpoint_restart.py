@@ -131,22 +131,10 @@ def test_bus_with_an_unsupported_participant_refuses_with_its_name(tmp_path):
 
 
 def test_jsbsim_restart_by_replay_is_bit_for_bit(tmp_path):
-    """``plugins/jsbsim/checkpoint.py`` wired into the plugin as its docstring says: the restart
-    replays the recorded FDM calls and then runs on exactly as the uninterrupted run."""
+    """The jsbsim plugin's checkpoint (``plugins/jsbsim/checkpoint.py``): the restart replays
+    the recorded FDM calls and then runs on exactly as the uninterrupted run."""
     pytest.importorskip("jsbsim")
-    from vortexhub.plugins.jsbsim import checkpoint as jsb
     from vortexhub.plugins.jsbsim.plugin import JSBSimPlugin
-
-    class Journaled(JSBSimPlugin):
-        def setup(self, ctx):
-            super().setup(ctx)
-            self.fdm = jsb.Journal(self.fdm)
-
-        def checkpoint(self):
-            return jsb.checkpoint(self)
-
-        def restore(self, state):
-            jsb.restore(self, state)
 
     class Loads(FixedInputs):
         def checkpoint(self):
@@ -165,7 +153,7 @@ def test_jsbsim_restart_by_replay_is_bit_for_bit(tmp_path):
            "initial": {"altitude": 500.0, "v_B": [20.0, 0.0, 1.0]}}
 
     def bus():
-        b = Bus([Loads("loads", signals, loads, 0.01), Journaled("fdm", cfg)], 10_000_000, 200)
+        b = Bus([Loads("loads", signals, loads, 0.01), JSBSimPlugin("fdm", cfg)], 10_000_000, 200)
         b.build()
         return b
 

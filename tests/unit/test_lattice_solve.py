@@ -56,8 +56,8 @@ def _coupling(frame="N", wind=0.0):
     veh = build_vehicle(VehicleConfig(surfaces={"wing": {"span": 2.0, "chord": 0.25,
                                                          "n_span": 10, "sweep_deg": 20.0}}))
     solver = VPMSolver(VPMSettings(evaluator={"mode": "direct"}))
-    return SurfaceCoupling(veh, WakeSettings(shed_starting=False), LatticeSettings(),
-                           (-wind, 0.0, 0.0), solver, matrix_frame=frame)
+    return SurfaceCoupling(veh, WakeSettings(shed_starting=False),
+                           LatticeSettings(matrix_frame=frame), (-wind, 0.0, 0.0), solver)
 
 
 def _fly(coupling, v, steps=5, dt=0.005):
