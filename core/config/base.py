@@ -19,21 +19,18 @@ from :class:`StrictModel`, so that all of them read and fail alike:
 once built (the time functions of ``vortexhub.core.kinematics.timefunc``, which cache compiled
 closures); assigning to one raises.
 
-:data:`FiniteFloat` is the same finite rule as a type, for a model that is not a
-:class:`StrictModel` or a value typed ``Any`` that is checked by hand (:func:`check_finite`).
+:func:`check_finite` applies the same rule by hand to a value typed ``Any`` (a connection's
+start value).
 """
 
 from __future__ import annotations
 
 import math
-from typing import Annotated, Any
+from typing import Any
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict
 
-__all__ = ["FiniteFloat", "FrozenStrictModel", "StrictModel", "check_finite"]
-
-FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
-"""A float that is not NaN or an infinity."""
+__all__ = ["FrozenStrictModel", "StrictModel", "check_finite"]
 
 
 def check_finite(value: Any, what: str = "value") -> Any:
