@@ -21,7 +21,7 @@ from vortexhub.core.bus.signal import Signal
 from vortexhub.core.config.mass import MassProperties
 
 __all__ = ["CATALOGUE", "MASS", "PATTERNS", "RESOURCES", "RUN_CONFIG", "catalogue_table",
-           "frame_of", "rpm_signal", "shared", "surface_signal", "tilt_signal"]
+           "collective_signal", "frame_of", "rpm_signal", "shared", "surface_signal", "tilt_signal"]
 
 #: Shared fixed-name signals, by name.
 CATALOGUE: dict[str, Signal] = {s.name: s for s in (
@@ -69,6 +69,9 @@ CATALOGUE: dict[str, Signal] = {s.name: s for s in (
 #: Patterned shared signals: pattern -> (unit, shape, frame, doc); ``<n>`` is a length.
 PATTERNS: dict[str, tuple[str, tuple, str | None, str]] = {
     "vehicle/tilt/<system>": ("rad", (), None, "tilt angle of a tilting system"),
+    "vehicle/collective/<system>": ("rad", (), None,
+                                    "collective pitch of a rotor system, added to its blades' "
+                                    "twist (positive raises the leading edge)"),
     "vehicle/rpm/<system>": ("rpm", (), None,
                              "rotational speed of a rotor system, >= 0 (the sense is the rotor's)"),
     "aero/<surface>/CL": ("1", (), None, "lift coefficient of a surface (its area and MAC)"),
@@ -146,6 +149,13 @@ def tilt_signal(system: str, **own: Any) -> Signal:
     """``vehicle/tilt/<system>`` [rad]: the tilt angle of one tilting system."""
     unit, shape, frame, doc = PATTERNS["vehicle/tilt/<system>"]
     return Signal(f"vehicle/tilt/{system}", unit, shape, frame=frame,
+                  **{"start": 0.0, "doc": f"{doc} ({system})", **own})
+
+
+def collective_signal(system: str, **own: Any) -> Signal:
+    """``vehicle/collective/<system>`` [rad]: the collective pitch of one rotor system."""
+    unit, shape, frame, doc = PATTERNS["vehicle/collective/<system>"]
+    return Signal(f"vehicle/collective/{system}", unit, shape, frame=frame,
                   **{"start": 0.0, "doc": f"{doc} ({system})", **own})
 
 

@@ -29,7 +29,8 @@ rotors:
     system: lift
 rotor_systems:
   main: {rpm: 5400}                 # a time function [rev/min], used when no plugin publishes
-                                    # vehicle/rpm/main
+                                    # vehicle/rpm/main; collective: 2deg (a time function
+                                    # [rad]) unless a plugin publishes vehicle/collective/main
 ```
 
 The airfoil positions (file tables and ``airfoils``) run from 0 at the hub to 1 at the tip,
@@ -338,7 +339,8 @@ class RotorConfig(StrictModel):
 
 
 class RotorSystemConfig(StrictModel):
-    """A rotor system: rotors that share one rpm signal ``vehicle/rpm/<name>``.
+    """A rotor system: rotors that share one rpm signal ``vehicle/rpm/<name>`` and one
+    collective pitch ``vehicle/collective/<name>``.
 
     Parameters
     ----------
@@ -346,9 +348,15 @@ class RotorSystemConfig(StrictModel):
         Rotational speed [rev/min], >= 0, used when no plugin publishes
         ``vehicle/rpm/<name>``; without it a plugin must publish the signal. Constant, table,
         ramp, step and sine functions are checked for negative values here.
+    collective : TimeFunction, optional
+        Collective pitch [rad] (``"3deg"``), added to every blade's twist (the blade turns
+        about its leading edge; positive raises it), used when no plugin publishes
+        ``vehicle/collective/<name>``; default 0. It comes on top of each rotor's own static
+        ``collective_deg``.
     """
 
     rpm: TimeFunction | None = None
+    collective: TimeFunction | None = None
 
     @field_validator("rpm")
     @classmethod

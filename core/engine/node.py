@@ -39,7 +39,7 @@ from vortexhub.core.engine.signals import STATE_INPUTS, surface_inputs, surface_
 from vortexhub.core.engine.surfaces import SurfaceCoupling
 from vortexhub.core.kinematics.frames import quat_from_euler, quat_integrate, rotate_B_to_N
 from vortexhub.core.kinematics.vehicle import VehicleState
-from vortexhub.core.signals import MASS, rpm_signal, shared
+from vortexhub.core.signals import MASS, collective_signal, rpm_signal, shared
 from vortexhub.core.vpm.field import ParticleField
 from vortexhub.core.vpm.solver import VPMSolver
 
@@ -84,6 +84,10 @@ class AeroEngine(Plugin):
                                   else self._rpm_default(sys, 0.0),
                                   doc=f"speed of rotor system {sys}")
                        for sys in self._rotor_systems()]
+            inputs += [collective_signal(sys, optional=True,
+                                         start=self._collective_default(sys, 0.0),
+                                         doc=f"collective pitch of rotor system {sys}")
+                       for sys in self._rotor_systems()]
             extra = surface_outputs(self.vehicle) + rotor_outputs(self.vehicle)
             outputs += extra
             feed.update({s.name: True for s in extra})
@@ -103,6 +107,25 @@ class AeroEngine(Plugin):
             raise ValueError(f"rotor system {system!r}: no plugin publishes vehicle/rpm/"
                              f"{system} and engine.vehicle.rotor_systems.{system} has no rpm")
         return float(fn.value(t))
+
+    def _collective_default(self, system: str, t: float) -> float:
+        """Collective pitch of a rotor system [rad] where no plugin publishes it: its
+        ``collective`` (0 without one)."""
+        fn = self.config.vehicle.rotor_systems[system].collective
+        return 0.0 if fn is None else float(fn.value(t))
+
+    def _collective(self) -> dict[str, float]:
+        """Collective pitch of every rotor system at t_k [rad]: the input, else the config's."""
+        t = to_s(self._t_ns)
+        out = {}
+        for sys in self._rotor_systems():
+            name = f"vehicle/collective/{sys}"
+            out[sys] = (float(self._inputs.get(name, 0.0)) if name in self.ctx.connected
+                        else self._collective_default(sys, t))
+            if not np.isfinite(out[sys]) or abs(out[sys]) >= 0.5 * np.pi:
+                raise ValueError(f"rotor system {sys!r}: collective pitch {out[sys]} rad at "
+                                 f"t = {t:g} s (expected a finite value within +-90 deg)")
+        return out
 
     def _rpm(self) -> dict[str, float]:
         """Speed of every rotor system at t_k [rev/min]: the input, else the config's."""
@@ -183,7 +206,7 @@ class AeroEngine(Plugin):
         dt = to_s(self.ctx.dt_ns * self.ctx.period)
         rho, u_inf_N = self._rho(), np.asarray(self.config.freestream_N)
         res = self.coupling.solve(to_s(self._t_ns), dt, state, tilts, rho=rho,
-                                  rpm=self._rpm())
+                                  rpm=self._rpm(), collective=self._collective())
         axes = wind_axes(state, u_inf_N, rho, self.config.reference_speed)
         self._figures = vehicle_figures(self.vehicle, state, res.lattice, res.gamma, res.loads,
                                         axes)

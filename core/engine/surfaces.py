@@ -215,7 +215,8 @@ class SurfaceCoupling:
 
     def solve(self, t: float, dt: float, state: VehicleState,
               tilts: dict[str, float] | None = None, *, rho: float,
-              rpm: dict[str, float] | None = None) -> SurfaceStep:
+              rpm: dict[str, float] | None = None,
+              collective: dict[str, float] | None = None) -> SurfaceStep:
         """Steps 1-6 at t_k (see module docstring).
 
         Parameters
@@ -231,24 +232,29 @@ class SurfaceCoupling:
         rpm : dict of str to float, optional
             Speed of every rotor system at t_k [rev/min] (needed where the vehicle has
             rotors).
+        collective : dict of str to float, optional
+            Collective pitch of every rotor system at t_k [rad] (default 0).
         """
         tilts = tilts or {}
+        collective = dict(collective or {})
         veh = self.vehicle
         rpm = rpm or {}
         self.rpm = dict(rpm)
-        nodes = veh.place(state, tilts, self.azimuth)
+        nodes = veh.place(state, tilts, self.azimuth, collective)
         first = self.nodes_prev is None
         if first:
             back = advance_azimuths(veh, self.azimuth, rpm, -dt)
-            self.nodes_prev = veh.place(state.extrapolated(-dt), tilts, back)
-            self._kin_prev = (state.extrapolated(-dt), tilts)
+            self.nodes_prev = veh.place(state.extrapolated(-dt), tilts, back, collective)
+            self._kin_prev = (state.extrapolated(-dt), tilts, collective)
         lat = self.lattice(nodes)
         lat_prev = self.lattice(self.nodes_prev)
         lat_kin = lat_prev  # the previous position as seen by the kinematic velocity
         frames = []
-        if veh.rotors:  # the rotors at their current azimuth, moved with the hub only
-            lat_kin = self.lattice(veh.place(self._kin_prev[0], self._kin_prev[1],
-                                             self.azimuth))
+        if veh.rotors:  # the rotors at their current azimuth, moved with the hub, the tilt and
+            # the collective only (the spin velocity is added exactly below)
+            kin_state, kin_tilts, *kin_pitch = self._kin_prev
+            lat_kin = self.lattice(veh.place(kin_state, kin_tilts, self.azimuth,
+                                             kin_pitch[0] if kin_pitch else None))
             frames = rotor_frames(veh, state, tilts, rpm, self.azimuth)
         u_kin_cp = kinematic_velocity(lat.cp, lat_kin.cp, dt)
         u_kin_bm = kinematic_velocity(lat.bound_mid, lat_kin.bound_mid, dt)
@@ -323,7 +329,7 @@ class SurfaceCoupling:
                               u_motion=self.u_inf + 0.5 * (u_kin_cp + u_kin_bm),
                               w_motion_prev=None if first else self._w_motion_prev)
         self.last = SurfaceStep(lat, gamma, loads, n_shed, frames, iterations)
-        self._pending = (nodes, gamma, (state, tilts))
+        self._pending = (nodes, gamma, (state, tilts, collective))
         return self.last
 
     def advance(self, t: float, dt: float, reference_N: np.ndarray | None = None,

@@ -293,13 +293,17 @@ class RotorGeometry:
         """``B Σ c_mid dr / (π r_tip²)`` [1]: blade area over disk area."""
         return float(self.n_blades * np.sum(self.chord_mid * self.dr) / self.disk_area)
 
-    def blade_nodes_H(self, sense: int | str) -> np.ndarray:
+    def blade_nodes_H(self, sense: int | str, pitch_rad: float = 0.0) -> np.ndarray:
         """Leading and trailing edge of blade 0 at azimuth 0, in the hub frame H.
 
         Parameters
         ----------
         sense : {+1, -1, 'CW', 'CCW'}
             ``+1``/``CW``: angular velocity along ``+x_H``; ``-1``/``CCW``: along ``-x_H``.
+        pitch_rad : float
+            Collective pitch added to the twist θ [rad] (the blade turns about its leading
+            edge, like the twist itself); the geometry's own ``collective_deg`` is already in
+            θ.
 
         Returns
         -------
@@ -308,7 +312,7 @@ class RotorGeometry:
             ``LE + c · (-sin θ, 0, -sense · cos θ)`` [m]; x_H thrust, y_H along blade 0.
         """
         sg = _sense(sense)
-        th = np.radians(self.twist_nodes_deg)
+        th = np.radians(self.twist_nodes_deg) + float(pitch_rad)
         le = np.stack([self.height_nodes, self.r_nodes, sg * self.sweep_nodes], axis=1)
         te = le + self.chord_nodes[:, None] * np.stack(
             [-np.sin(th), np.zeros_like(th), -sg * np.cos(th)], axis=1)

@@ -91,6 +91,7 @@ class Rotor:
         self.C_BH = hub_frame_B(self.axis_B)
         self.axis_B = self.C_BH[:, 0].copy()
         self._blade_H = self.geometry.blade_nodes_H(self.sense)
+        self._pitch_H = (0.0, self._blade_H)  # (collective [rad], blade nodes at it)
 
     @property
     def n_blades(self) -> int:
@@ -112,14 +113,26 @@ class Rotor:
         return (azimuth_rad + self.index_rad
                 + 2.0 * np.pi * np.arange(self.n_blades) / self.n_blades)
 
-    def blade_nodes_B(self, azimuth_rad: float) -> list[np.ndarray]:
-        """Nodes (n+1, 2, 3) of every blade in B [m] at the rotor azimuth ψ [rad]."""
+    def blade_H(self, collective_rad: float = 0.0) -> np.ndarray:
+        """Nodes (n+1, 2, 3) of blade 0 in H at a collective pitch [rad] added to the twist."""
+        if collective_rad == 0.0:
+            return self._blade_H
+        if self._pitch_H[0] != collective_rad:
+            self._pitch_H = (collective_rad,
+                             self.geometry.blade_nodes_H(self.sense, collective_rad))
+        return self._pitch_H[1]
+
+    def blade_nodes_B(self, azimuth_rad: float,
+                      collective_rad: float = 0.0) -> list[np.ndarray]:
+        """Nodes (n+1, 2, 3) of every blade in B [m] at the rotor azimuth ψ [rad] and a
+        collective pitch [rad] added to the twist (positive raises the leading edge)."""
+        blade = self.blade_H(collective_rad)
         out = []
         for psi in self.blade_azimuths(azimuth_rad):
             a = self.sense * psi
             c, s = np.cos(a), np.sin(a)
             R_x = np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
-            out.append(self.position_B + self._blade_H @ (self.C_BH @ R_x).T)
+            out.append(self.position_B + blade @ (self.C_BH @ R_x).T)
         return out
 
     def omega_H(self, rpm: float) -> float:

@@ -191,15 +191,19 @@ class Vehicle:
         return sys.apply(points_B, tilts.get(sys.name, 0.0))
 
     def nodes_B(self, tilts: dict[str, float] | None = None,
-                azimuths: dict[str, float] | None = None) -> list[np.ndarray]:
+                azimuths: dict[str, float] | None = None,
+                collectives: dict[str, float] | None = None) -> list[np.ndarray]:
         """Lattice nodes in B after tilting (angles [rad] by system name), rotors at their
-        azimuths [rad] by rotor name (default 0)."""
+        azimuths [rad] by rotor name (default 0) and their collective pitch [rad] by rotor
+        system name (default 0)."""
         tilts = tilts or {}
         azimuths = azimuths or {}
+        collectives = collectives or {}
         out = [self._tilted(s.name, s.mesh.nodes_B, tilts) for s in self.surfaces]
         for r in self.rotors:
             out += [self._tilted(r.name, nodes, tilts)
-                    for nodes in r.blade_nodes_B(azimuths.get(r.name, 0.0))]
+                    for nodes in r.blade_nodes_B(azimuths.get(r.name, 0.0),
+                                                 collectives.get(r.system, 0.0))]
         return out
 
     def hub_B(self, rotor: Rotor, tilts: dict[str, float] | None = None):
@@ -210,10 +214,12 @@ class Vehicle:
         return pts[0], axis / np.linalg.norm(axis)
 
     def place(self, state: VehicleState, tilts: dict[str, float] | None = None,
-              azimuths: dict[str, float] | None = None) -> list:
-        """Lattice nodes in N for a vehicle state, tilt angles and rotor azimuths [rad]."""
+              azimuths: dict[str, float] | None = None,
+              collectives: dict[str, float] | None = None) -> list:
+        """Lattice nodes in N for a vehicle state, tilt angles, rotor azimuths and collective
+        pitch angles [rad] (:meth:`nodes_B`)."""
         return [transform_points_B_to_N(state.position_N, state.q_NB, n)
-                for n in self.nodes_B(tilts, azimuths)]
+                for n in self.nodes_B(tilts, azimuths, collectives)]
 
     def reference_point_N(self, state: VehicleState) -> np.ndarray:
         """Moment reference point in N [m]."""

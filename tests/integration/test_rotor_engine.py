@@ -264,3 +264,49 @@ def test_a_plugin_drives_the_rotor_speed(tmp_path):
     np.testing.assert_allclose(rpm, [3000.0, 3100.0, 3200.0], rtol=1e-12)
     np.testing.assert_allclose(np.diff(psi), np.array(rpm[:2]) * 2 * np.pi / 60 * 1e-4,
                                rtol=1e-12)
+
+
+def test_a_rotor_system_collective_pitches_every_blade(tmp_path):
+    """``rotor_systems.<s>.collective`` turns the blades about their leading edge like the
+    rotor's own static ``collective_deg`` (added to the twist): the same loads to round-off
+    (the blade spline interpolates, ``s: 0``, so a constant added to the twist table moves the
+    spline by that constant); the static-collective rotor itself is the reference."""
+    sc = _scenario(tmp_path / "system")
+    sc["engine"]["vehicle"]["rotor_systems"]["main"]["collective"] = "3deg"
+    sim = vh.Simulation(vh.load_scenario(sc), out=tmp_path / "run_sys", force=True)
+    sim.step()
+    by_system = dict(sim.values)
+    sim.finish()
+    sc = _scenario(tmp_path / "static")
+    sc["engine"]["vehicle"]["rotors"]["prop"]["collective_deg"] = 3.0
+    sim = vh.Simulation(vh.load_scenario(sc), out=tmp_path / "run_static", force=True)
+    sim.step()
+    static = dict(sim.values)
+    geom = sim.bus.plugins["aero"].vehicle.rotors[0].geometry
+    sim.finish()
+    for key in ("thrust", "torque"):
+        assert float(by_system[f"aero/prop/{key}"]) == pytest.approx(
+            float(static[f"aero/prop/{key}"]), rel=1e-9)
+    assert geom.collective_deg == 3.0
+    base, _ = _first_tick(tmp_path / "base")
+    assert float(by_system["aero/prop/thrust"]) > float(base["aero/prop/thrust"])
+
+
+def test_a_plugin_drives_the_collective(tmp_path):
+    """``vehicle/collective/<system>`` [rad] from a plugin (here a generic prescribed signal)
+    overrides the config's collective: 3 deg published gives the static 3 deg loads."""
+    sc = _scenario(tmp_path)
+    sc["plugins"]["pitch"] = {"use": "prescribed", "config": {
+        "velocity_N": [V_AXIAL, 0.0, 0.0],
+        "signals": {"vehicle/collective/main": {"function": "3deg", "unit": "rad"}}}}
+    sim = vh.Simulation(vh.load_scenario(sc), out=tmp_path / "driven", force=True)
+    sim.step()
+    driven = dict(sim.values)
+    sim.finish()
+    sc = _scenario(tmp_path / "static")
+    sc["engine"]["vehicle"]["rotors"]["prop"]["collective_deg"] = 3.0
+    sim = vh.Simulation(vh.load_scenario(sc), out=tmp_path / "run_static", force=True)
+    sim.step()
+    assert float(driven["aero/prop/thrust"]) == pytest.approx(
+        float(sim.values["aero/prop/thrust"]), rel=1e-9)
+    sim.finish()
