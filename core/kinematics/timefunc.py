@@ -8,6 +8,7 @@ Kinds (the ``type`` key selects one; every other key is checked, unknown keys ar
     {type: sine, amplitude: 1.4deg, frequency: 25.0, phase: 0.0, offset: 4.2deg}
     {type: sine, amplitude: 1.4deg, omega: 157.0}              # frequency [Hz] xor omega [rad/s]
     {type: table, t: [0, 1, 2], values: [0, 5deg, 0]}          # piecewise linear, held outside
+    {type: table, t: [0, 1, 2], values: [0, 5deg, 0], interpolation: smooth}   # C1 blend
     {type: step, t_step: 0.1, before: 0.0, after: 2deg}
     {type: expr, expr: "4.2*deg + 1.4*deg*sin(157*t)"}
 
@@ -178,11 +179,28 @@ class Sine(_Fn):
 
 
 class Table(_Fn):
-    """Piecewise-linear through ``(t[i], values[i])``, held constant outside the table."""
+    """Through ``(t[i], values[i])``, held constant outside the table.
+
+    ``interpolation``:
+
+    - ``linear`` (default): straight lines between the rows (the rate jumps at every row);
+    - ``smooth``: the monotone piecewise-cubic Hermite interpolant (Fritsch & Carlson 1980,
+      the slopes of SciPy's ``PchipInterpolator`` inside the table) with zero slope at the
+      first and the last row, so that the function and its rate are continuous everywhere,
+      the held ends included (C1), and its second derivative is bounded (piecewise linear):
+      a velocity table gives finite accelerations. Between two rows the values stay within
+      theirs (no overshoot); the rate is zero at a row where the values turn (a maximum, a
+      minimum, a hold on either side), otherwise the weighted harmonic mean of the two
+      neighbouring secants, so a row inside a monotone ramp does not stop it. A two-row table
+      is the smoothstep ``v0 + (v1 - v0)(3u^2 - 2u^3)``, ``u = (t - t0) / (t1 - t0)``.
+
+    Both take the row values exactly; value, rate and integral are analytic.
+    """
 
     type: Literal["table"]
     t: list[Quantity]
     values: list[Quantity]
+    interpolation: Literal["linear", "smooth"] = "linear"
 
     @model_validator(mode="after")
     def _check(self):
@@ -194,25 +212,70 @@ class Table(_Fn):
             raise ValueError("'t' must be strictly increasing")
         return self
 
+    def slopes(self) -> np.ndarray:
+        """Rate at every row [unit/s]: the secant slopes' harmonic mean (``smooth``), zero at
+        the ends and where the values turn; for ``linear`` the slope of the segment after
+        the row (0 at the last)."""
+        tt, vv = np.asarray(self.t, dtype=float), np.asarray(self.values, dtype=float)
+        m = np.zeros(len(tt))
+        if len(tt) < 2:
+            return m
+        h, d = np.diff(tt), np.diff(vv) / np.diff(tt)
+        if self.interpolation == "linear":
+            m[:-1] = d
+            return m
+        for k in range(1, len(tt) - 1):
+            if d[k - 1] * d[k] > 0.0:
+                w1, w2 = 2.0 * h[k] + h[k - 1], h[k] + 2.0 * h[k - 1]
+                m[k] = (w1 + w2) / (w1 / d[k - 1] + w2 / d[k])
+        return m
+
+    def _hermite(self, t):
+        """Segment data of the smooth interpolant at ``t`` (clipped into the table)."""
+        tt, vv = np.asarray(self.t, dtype=float), np.asarray(self.values, dtype=float)
+        m = self.slopes()
+        i = np.clip(np.searchsorted(tt, t, side="right") - 1, 0, len(tt) - 2)
+        h = tt[i + 1] - tt[i]
+        u = np.clip((t - tt[i]) / h, 0.0, 1.0)
+        return i, h, u, vv[i], vv[i + 1], h * m[i], h * m[i + 1]
+
     def _dual(self, t):
         tt, vv = np.asarray(self.t), np.asarray(self.values)
-        val = np.interp(t, tt, vv)
         if len(tt) < 2:
-            return val, 0.0 * t
-        slopes = np.diff(vv) / np.diff(tt)
-        i = np.clip(np.searchsorted(tt, t, side="right") - 1, 0, len(tt) - 2)
-        inside = (t >= tt[0]) & (t < tt[-1])
-        return val, np.where(inside, slopes[i], 0.0)
+            return np.interp(t, tt, vv), 0.0 * t
+        if self.interpolation == "linear":
+            val = np.interp(t, tt, vv)
+            slopes = np.diff(vv) / np.diff(tt)
+            i = np.clip(np.searchsorted(tt, t, side="right") - 1, 0, len(tt) - 2)
+            inside = (t >= tt[0]) & (t < tt[-1])
+            return val, np.where(inside, slopes[i], 0.0)
+        _, h, u, v0, v1, a0, a1 = self._hermite(t)  # a = h m: slopes per unit u
+        u2, u3 = u * u, u * u * u
+        val = ((2 * u3 - 3 * u2 + 1) * v0 + (u3 - 2 * u2 + u) * a0 + (3 * u2 - 2 * u3) * v1
+               + (u3 - u2) * a1)
+        rate = ((6 * u2 - 6 * u) * (v0 - v1) + (3 * u2 - 4 * u + 1) * a0
+                + (3 * u2 - 2 * u) * a1) / h
+        inside = (t > tt[0]) & (t < tt[-1])
+        return val, np.where(inside, rate, 0.0)
 
     def _antiderivative(self, t):
-        tt, vv = np.asarray(self.t), np.asarray(self.values)
-        cum = np.concatenate([[0.0], np.cumsum(0.5 * (vv[1:] + vv[:-1]) * np.diff(tt))])
+        tt, vv = np.asarray(self.t, dtype=float), np.asarray(self.values, dtype=float)
         tc = np.clip(t, tt[0], tt[-1])
-        i = np.clip(np.searchsorted(tt, tc, side="right") - 1, 0, max(len(tt) - 2, 0))
         if len(tt) < 2:
             inner = 0.0 * tc
-        else:
+        elif self.interpolation == "linear":
+            cum = np.concatenate([[0.0], np.cumsum(0.5 * (vv[1:] + vv[:-1]) * np.diff(tt))])
+            i = np.clip(np.searchsorted(tt, tc, side="right") - 1, 0, len(tt) - 2)
             inner = cum[i] + 0.5 * (vv[i] + np.interp(tc, tt, vv)) * (tc - tt[i])
+        else:  # the Hermite basis integrated from the segment's start to u
+            hs, m = np.diff(tt), self.slopes()
+            seg = hs * (0.5 * (vv[:-1] + vv[1:]) + hs * (m[:-1] - m[1:]) / 12.0)
+            cum = np.concatenate([[0.0], np.cumsum(seg)])
+            i, h, u, v0, v1, a0, a1 = self._hermite(tc)
+            u2, u3, u4 = u * u, u ** 3, u ** 4
+            inner = cum[i] + h * ((0.5 * u4 - u3 + u) * v0
+                                  + (0.25 * u4 - 2.0 * u3 / 3.0 + 0.5 * u2) * a0
+                                  + (u3 - 0.5 * u4) * v1 + (0.25 * u4 - u3 / 3.0) * a1)
         return vv[0] * np.minimum(t - tt[0], 0.0) + inner + vv[-1] * np.maximum(t - tt[-1], 0.0)
 
 

@@ -15,11 +15,16 @@ functions given in the scenario::
           pivot_B: [0.0, 0.0, 0.0]              # [m] point the attitude turns about
           tilt: {elevator: "2deg*sin(157*t)"}   # -> vehicle/tilt/elevator [rad]
           rpm: {front: {type: ramp, ...}}       # -> vehicle/rpm/front [rpm] (rev/min, >= 0)
+          collective: {front: 2deg}             # -> vehicle/collective/front [rad]
+          schedule: {columns: [t, ...], rows: [[...], ...], interpolation: smooth}
           signals:                              # any other prescribed scalar
             ctrl/rpm_front: {function: 5400, unit: 1/min}
 
 Each entry is a time function of :mod:`vortexhub.core.kinematics.timefunc` (a number, an
-expression string, or a ``{type: ...}`` block).
+expression string, or a ``{type: ...}`` block). ``schedule`` gives any of them as the columns of
+one table of phases (:mod:`vortexhub.plugins.prescribed.schedule`; ``docs/maneuvers.md``); a
+target is given by the table or by its own key, not both. :attr:`PrescribedConfig.functions`
+holds the functions in use, the table's expanded into ``table`` functions.
 
 Rotor speeds (``rpm:``) are magnitudes in rev/min: the rotation sense is the rotor's (its
 ``CW``/``CCW``), never a sign of the signal. A negative constant is refused with the config; a
@@ -49,9 +54,10 @@ No inputs, so no output is feedthrough; outputs at ``t_k`` are the functions at 
 from __future__ import annotations
 
 import re
+from dataclasses import dataclass, field
 
 import numpy as np
-from pydantic import Field, field_validator, model_validator
+from pydantic import Field, PrivateAttr, field_validator, model_validator
 
 from vortexhub.core.bus import Plugin, PluginSpec, SetupContext, Signal
 from vortexhub.core.bus.time import to_s
@@ -62,7 +68,8 @@ from vortexhub.core.kinematics.frames import (
     rotate_B_to_N,
 )
 from vortexhub.core.kinematics.timefunc import Constant, Quantity, TimeFunction, time_function
-from vortexhub.core.signals import rpm_signal, shared, tilt_signal
+from vortexhub.core.signals import collective_signal, rpm_signal, shared, tilt_signal
+from vortexhub.plugins.prescribed.schedule import VECTOR_TARGETS, ScheduleConfig, split_target
 
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_\-]*$")
 _SIGNAL = re.compile(r"^[A-Za-z_][\w\-]*(/[A-Za-z_][\w\-]*)+$")
@@ -84,6 +91,33 @@ class PrescribedSignal(StrictModel):
     doc: str = ""
 
 
+@dataclass
+class ManeuverFunctions:
+    """The time functions a prescribed maneuver flies: its own keys and its schedule's columns.
+
+    Attributes
+    ----------
+    velocity_N, position_N : tuple of 3 TimeFunction or None
+        [m/s] / [m], N frame; at most one of them.
+    roll, pitch, yaw : TimeFunction
+        [rad]
+    tilt, rpm, collective : dict of str to TimeFunction
+        By system: [rad], [rev/min], [rad].
+    scheduled : set of str
+        The keys that came from the schedule (``tilt.main``, ``velocity_N.0``, ``pitch``).
+    """
+
+    velocity_N: tuple | None
+    position_N: tuple | None
+    roll: object
+    pitch: object
+    yaw: object
+    tilt: dict = field(default_factory=dict)
+    rpm: dict = field(default_factory=dict)
+    collective: dict = field(default_factory=dict)
+    scheduled: set = field(default_factory=set)
+
+
 class PrescribedConfig(StrictModel):
     """``config:`` block of the ``prescribed`` plugin (see the module docstring)."""
 
@@ -96,7 +130,10 @@ class PrescribedConfig(StrictModel):
     yaw: TimeFunction = Field(default_factory=_zero)
     tilt: dict[str, TimeFunction] = Field(default_factory=dict)
     rpm: dict[str, TimeFunction] = Field(default_factory=dict)
+    collective: dict[str, TimeFunction] = Field(default_factory=dict)
+    schedule: ScheduleConfig | None = None
     signals: dict[str, PrescribedSignal] = Field(default_factory=dict)
+    _functions: ManeuverFunctions | None = PrivateAttr(None)
 
     @model_validator(mode="after")
     def _one_translation(self):
@@ -107,7 +144,53 @@ class PrescribedConfig(StrictModel):
                              "'position_N' functions already fix the position")
         return self
 
-    @field_validator("tilt", "rpm")
+    @model_validator(mode="after")
+    def _merge_schedule(self):
+        """The functions in use: the keys, with the schedule's columns added (each target
+        one way only)."""
+        fn = ManeuverFunctions(velocity_N=self.velocity_N, position_N=self.position_N,
+                               roll=self.roll, pitch=self.pitch, yaw=self.yaw,
+                               tilt=dict(self.tilt), rpm=dict(self.rpm),
+                               collective=dict(self.collective))
+        if self.schedule is not None:
+            given = self.model_fields_set
+            vectors: dict[str, list] = {}
+            for col, table in self.schedule.functions().items():
+                key, member = split_target(col)
+                if key in VECTOR_TARGETS:
+                    if getattr(self, key) is not None:
+                        raise ValueError(f"schedule column {col!r} and the key {key!r} both give "
+                                         f"the {key} (give it one way)")
+                    vectors.setdefault(key, [_zero(), _zero(), _zero()])[member] = table
+                elif member is None:
+                    if key in given:
+                        raise ValueError(f"schedule column {col!r} and the key {key!r} both give "
+                                         f"the {key} (give it one way)")
+                    setattr(fn, key, table)
+                else:
+                    if member in getattr(self, key):
+                        raise ValueError(f"schedule column {col!r} and the key "
+                                         f"{key}.{member} both give it (give it one way)")
+                    getattr(fn, key)[member] = table
+                fn.scheduled.add(col)
+            for key, vec in vectors.items():
+                other = "position_N" if key == "velocity_N" else "velocity_N"
+                if getattr(self, other) is not None:
+                    raise ValueError(f"schedule columns {key}.* and the key {other!r} exclude "
+                                     "each other (the vehicle follows a velocity or a position)")
+                if key == "position_N" and self.position_N0 is not None:
+                    raise ValueError("'position_N0' applies to a velocity only; the schedule's "
+                                     "position_N.* columns already fix the position")
+                setattr(fn, key, tuple(vec))
+        self._functions = fn
+        return self
+
+    @property
+    def functions(self) -> ManeuverFunctions:
+        """The functions in use (keys and schedule together)."""
+        return self._functions
+
+    @field_validator("tilt", "rpm", "collective")
     @classmethod
     def _system_names(cls, v, info):
         for name in v:
@@ -132,7 +215,8 @@ class PrescribedConfig(StrictModel):
         for name in v:
             if not _SIGNAL.match(name):
                 raise ValueError(f"signal name {name!r}: expected 'group/quantity'")
-            if name in _RESERVED or name.startswith(("vehicle/tilt/", "vehicle/rpm/")):
+            if name in _RESERVED or name.startswith(("vehicle/tilt/", "vehicle/rpm/",
+                                                     "vehicle/collective/")):
                 raise ValueError(f"signal name {name!r} is published by the plugin itself; "
                                  "use the dedicated key")
         return v
@@ -148,15 +232,18 @@ class PrescribedManeuver(Plugin):
         """Outputs only; their start values are the state at t = 0 (what a delayed edge sees
         before the first output)."""
         c = self.config
+        fn = c.functions
         with np.errstate(all="ignore"):
             s0 = self._state(0.0, np.array(self._position_start(), dtype=float))
         outs = [shared(name, start=s0[name]) for name in
                 ("vehicle/position_N", "vehicle/q_NB", "vehicle/euler", "vehicle/v_N",
                  "vehicle/omega_B")]
         outs += [tilt_signal(name, start=s0[f"vehicle/tilt/{name}"],
-                             doc=f"tilt angle of {name}") for name in c.tilt]
+                             doc=f"tilt angle of {name}") for name in fn.tilt]
         outs += [rpm_signal(name, start=s0[f"vehicle/rpm/{name}"],
-                            doc=f"rotational speed of {name} [rev/min]") for name in c.rpm]
+                            doc=f"rotational speed of {name} [rev/min]") for name in fn.rpm]
+        outs += [collective_signal(name, start=s0[f"vehicle/collective/{name}"],
+                                   doc=f"collective pitch of {name}") for name in fn.collective]
         outs += [Signal(name, sig.unit, (), start=s0[name], doc=sig.doc)
                  for name, sig in c.signals.items()]
         return PluginSpec(outputs=outs, feedthrough=False, doc=self.doc_line())
@@ -167,16 +254,24 @@ class PrescribedManeuver(Plugin):
         p0 = self.config.position_N0
         return [0.0, 0.0, 0.0] if p0 is None else [float(x) for x in p0]
 
-    def _functions(self):
+    def named_functions(self) -> list[tuple[str, object]]:
+        """Every function with the key it came from (``schedule.<column>`` for the table's),
+        as ``(key, function)`` pairs, in output order."""
         c = self.config
+        fn = c.functions
+
+        def key(name: str, col: str) -> str:
+            return f"schedule.{col}" if col in fn.scheduled else name
+
         named = []
-        for key in ("velocity_N", "position_N"):
-            vec = getattr(c, key)
+        for vkey in ("velocity_N", "position_N"):
+            vec = getattr(fn, vkey)
             if vec is not None:
-                named += [(f"{key}[{i}]", f) for i, f in enumerate(vec)]
-        named += [(k, getattr(c, k)) for k in ("roll", "pitch", "yaw")]
-        named += [(f"tilt.{k}", f) for k, f in c.tilt.items()]
-        named += [(f"rpm.{k}", f) for k, f in c.rpm.items()]
+                named += [(key(f"{vkey}[{i}]", f"{vkey}.{i}"), f) for i, f in enumerate(vec)]
+        named += [(key(k, k), getattr(fn, k)) for k in ("roll", "pitch", "yaw")]
+        for group in ("tilt", "rpm", "collective"):
+            named += [(key(f"{group}.{k}", f"{group}.{k}"), f)
+                      for k, f in getattr(fn, group).items()]
         named += [(f"signals.{k}.function", s.function) for k, s in c.signals.items()]
         return named
 
@@ -188,7 +283,7 @@ class PrescribedManeuver(Plugin):
         t = np.arange(ctx.steps + 1) * to_s(ctx.dt_ns)
         problems = []
         with np.errstate(all="ignore"):
-            for key, f in self._functions():
+            for key, f in self.named_functions():
                 for what, vals in (("value", f.value(t)), ("rate", f.derivative(t))):
                     vals = np.broadcast_to(vals, t.shape)
                     bad = ~np.isfinite(vals)
@@ -196,7 +291,7 @@ class PrescribedManeuver(Plugin):
                         i = int(np.argmax(bad))
                         problems.append(f"{key}: {what} is {float(vals[i])} at t = {t[i]:.6g} s")
                         break
-            for name, f in self.config.rpm.items():
+            for name, f in self.config.functions.rpm.items():
                 vals = np.broadcast_to(f.value(t), t.shape)
                 neg = vals < 0.0
                 if neg.any():
@@ -209,13 +304,13 @@ class PrescribedManeuver(Plugin):
 
     def initialize(self, t_ns: int) -> None:
         self._t_ns = int(t_ns)
-        if self.config.position_N is None:
+        if self.config.functions.position_N is None:
             self._position_N = np.array(self._position_start(), dtype=float)
 
     def get_outputs(self):
-        pos = None if self.config.position_N is not None else self._position_N
+        pos = None if self.config.functions.position_N is not None else self._position_N
         out = self._state(to_s(self._t_ns), pos)
-        for name in self.config.rpm:
+        for name in self.config.functions.rpm:
             value = float(out[f"vehicle/rpm/{name}"])
             if value < 0.0:
                 raise ValueError(f"plugin '{self.name}' config: rpm.{name}: {value:g} rev/min "
@@ -227,14 +322,15 @@ class PrescribedManeuver(Plugin):
         """Every output at time ``t`` [s]; ``pivot_N`` is the integrated pivot position [m]
         (velocity mode) or None (position mode)."""
         c = self.config
-        if c.position_N is not None:
-            position = np.array([float(f.value(t)) for f in c.position_N])
-            v_N = np.array([float(f.derivative(t)) for f in c.position_N])
+        fn = c.functions
+        if fn.position_N is not None:
+            position = np.array([float(f.value(t)) for f in fn.position_N])
+            v_N = np.array([float(f.derivative(t)) for f in fn.position_N])
         else:
             position = np.array(pivot_N, dtype=float)
-            v_N = (np.zeros(3) if c.velocity_N is None
-                   else np.array([float(f.value(t)) for f in c.velocity_N]))
-        angles = (c.roll, c.pitch, c.yaw)
+            v_N = (np.zeros(3) if fn.velocity_N is None
+                   else np.array([float(f.value(t)) for f in fn.velocity_N]))
+        angles = (fn.roll, fn.pitch, fn.yaw)
         euler = np.array([float(f.value(t)) for f in angles])
         rates = np.array([float(f.derivative(t)) for f in angles])
         q_NB = quat_from_euler(euler)
@@ -250,26 +346,25 @@ class PrescribedManeuver(Plugin):
             "vehicle/v_N": v_N,
             "vehicle/omega_B": omega_B,
         }
-        for name, f in c.tilt.items():
-            out[f"vehicle/tilt/{name}"] = np.asarray(float(f.value(t)))
-        for name, f in c.rpm.items():
-            out[f"vehicle/rpm/{name}"] = np.asarray(float(f.value(t)))
+        for group in ("tilt", "rpm", "collective"):
+            for name, f in getattr(fn, group).items():
+                out[f"vehicle/{group}/{name}"] = np.asarray(float(f.value(t)))
         for name, s in c.signals.items():
             out[name] = np.asarray(float(s.function.value(t)))
         return out
 
     def do_step(self, t_ns: int, dt_ns: int):
         t1_ns = int(t_ns) + int(dt_ns)
-        c = self.config
-        if c.position_N is None and c.velocity_N is not None:
+        fn = self.config.functions
+        if fn.position_N is None and fn.velocity_N is not None:
             t0, t1 = to_s(self._t_ns), to_s(t1_ns)
             self._position_N = self._position_N + np.array(
-                [float(f.integral(t0, t1)) for f in c.velocity_N])
+                [float(f.integral(t0, t1)) for f in fn.velocity_N])
         self._t_ns = t1_ns
         return None
 
     def checkpoint(self):
-        pos = None if self.config.position_N is not None else self._position_N.copy()
+        pos = None if self.config.functions.position_N is not None else self._position_N.copy()
         return {"t_ns": self._t_ns, "position_N": pos}
 
     def restore(self, state) -> None:
@@ -278,4 +373,5 @@ class PrescribedManeuver(Plugin):
             self._position_N = np.array(state["position_N"], dtype=float)
 
 
-__all__ = ["PrescribedManeuver", "PrescribedConfig", "PrescribedSignal"]
+__all__ = ["ManeuverFunctions", "PrescribedConfig", "PrescribedManeuver", "PrescribedSignal",
+           "ScheduleConfig"]
