@@ -171,7 +171,9 @@ def _section_state(rows: PolarRows, v, span, chord, normal, chord_len, sign):
     g = sign * 0.5 * chord_len * speed * cl
     # dG/dV (k, 3): d|V⊥|/dV = V⊥/|V⊥|, dα/dV = (x n - y t)/|V⊥|^2 (n, t orthogonal to s),
     # and the factors' own dependence on V (Mach, loss)
-    dalpha = (x[:, None] * normal - y[:, None] * chord) / speed[:, None] ** 2
+    # (a strip in still air, e.g. a stopped rotor in hover, carries nothing and moves nothing)
+    speed_sq = np.where(speed > 1e-12, speed * speed, np.inf)
+    dalpha = (x[:, None] * normal - y[:, None] * chord) / speed_sq[:, None]
     dg_dv = (sign * 0.5 * chord_len)[:, None] * (cl[:, None] * v_perp / speed[:, None]
                                                + speed[:, None] * slope[:, None] * dalpha
                                                + (speed * cl_raw)[:, None] * dfactor)

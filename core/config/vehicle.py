@@ -30,6 +30,7 @@ from typing import Literal
 import numpy as np
 from pydantic import Field, ValidationInfo, field_validator, model_validator
 
+from vortexhub.core.aero.body_drag import BodyDrag
 from vortexhub.core.config.airfoil import AirfoilConfig, resolve_data_path
 from vortexhub.core.config.base import StrictModel
 from vortexhub.core.config.mass import MassProperties
@@ -307,6 +308,28 @@ class ReferenceConfig(StrictModel):
     point_B: Vec3 = (0.0, 0.0, 0.0)
 
 
+class BodyDragConfig(StrictModel):
+    """Parasite drag of the unmeshed body (:mod:`vortexhub.core.aero.body_drag`).
+
+    Parameters
+    ----------
+    cd_area_B : (3,) float
+        Drag area ``C_D A`` along the body axes x, y, z [m^2], each >= 0.
+    point_B : (3,) float
+        Where the drag acts, in B [m] (default: the body origin).
+    """
+
+    cd_area_B: Vec3
+    point_B: Vec3 = (0.0, 0.0, 0.0)
+
+    @field_validator("cd_area_B")
+    @classmethod
+    def _not_negative(cls, v):
+        if any(not np.isfinite(a) or a < 0 for a in v):
+            raise ValueError(f"every drag area must be finite and >= 0 [m^2], got {list(v)}")
+        return v
+
+
 class VehicleConfig(StrictModel):
     """Surfaces, rotors, tilting and rotor systems and reference values of a vehicle.
 
@@ -323,6 +346,7 @@ class VehicleConfig(StrictModel):
     tilting: dict[str, TiltConfig] = Field(default_factory=dict)
     reference: ReferenceConfig = Field(default_factory=ReferenceConfig)
     mass: MassProperties | None = None
+    body_drag: BodyDragConfig | None = None
 
     @model_validator(mode="after")
     def _systems(self):
@@ -421,4 +445,8 @@ def build_vehicle(cfg: VehicleConfig) -> Vehicle:
         area, chord, span = np.pi * g.r_tip ** 2, 2.0 * g.r_tip, 2.0 * g.r_tip
     ref = Reference(area=r.area or area, chord=r.chord or chord, span=r.span or span,
                     point_B=r.point_B)
-    return Vehicle(surfaces=surfaces, tilting=tilting, reference=ref, rotors=rotors)
+    body = None if cfg.body_drag is None else BodyDrag(
+        np.asarray(cfg.body_drag.cd_area_B, dtype=float),
+        np.asarray(cfg.body_drag.point_B, dtype=float))
+    return Vehicle(surfaces=surfaces, tilting=tilting, reference=ref, rotors=rotors,
+                   body_drag=body)

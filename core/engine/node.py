@@ -29,6 +29,7 @@ import copy
 
 import numpy as np
 
+from vortexhub.core.aero.body_drag import body_drag_loads
 from vortexhub.core.bus import Plugin, PluginSpec, SetupContext, Signal
 from vortexhub.core.bus.time import to_s
 from vortexhub.core.config.engine import EngineSettings
@@ -37,7 +38,12 @@ from vortexhub.core.engine.outputs import vehicle_figures, wind_axes
 from vortexhub.core.engine.rotor_outputs import rotor_figures, rotor_outputs
 from vortexhub.core.engine.signals import STATE_INPUTS, surface_inputs, surface_outputs
 from vortexhub.core.engine.surfaces import SurfaceCoupling
-from vortexhub.core.kinematics.frames import quat_from_euler, quat_integrate, rotate_B_to_N
+from vortexhub.core.kinematics.frames import (
+    quat_from_euler,
+    quat_integrate,
+    rotate_B_to_N,
+    rotate_N_to_B,
+)
 from vortexhub.core.kinematics.vehicle import VehicleState
 from vortexhub.core.signals import MASS, collective_signal, rpm_signal, shared
 from vortexhub.core.vpm.field import ParticleField
@@ -210,6 +216,12 @@ class AeroEngine(Plugin):
         axes = wind_axes(state, u_inf_N, rho, self.config.reference_speed)
         self._figures = vehicle_figures(self.vehicle, state, res.lattice, res.gamma, res.loads,
                                         axes)
+        if self.vehicle.body_drag is not None:  # the unmeshed body's parasite drag
+            f_B, m_B = body_drag_loads(self.vehicle.body_drag,
+                                       rotate_N_to_B(state.q_NB, state.v_N - u_inf_N), rho,
+                                       np.asarray(self.vehicle.reference.point_B, dtype=float))
+            self._figures["aero/force_B"] = self._figures["aero/force_B"] + f_B
+            self._figures["aero/moment_B"] = self._figures["aero/moment_B"] + m_B
         self._figures.update(rotor_figures(self.vehicle, state, res.lattice, res.loads,
                                            self.coupling.blades, res.rotors,
                                            rho, u_inf_N))

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from vortexhub.core.aero.body_drag import BodyDrag
 from vortexhub.core.geometry.wing import WingMesh
 from vortexhub.core.kinematics.frames import (
     quat_integrate,
@@ -151,12 +152,15 @@ class Vehicle:
     tilting : list of TiltingSystem
     reference : Reference
     rotors : list of Rotor
+    body_drag : BodyDrag, optional
+        Parasite drag of the unmeshed body (:mod:`vortexhub.core.aero.body_drag`).
     """
 
     surfaces: list[Surface]
     tilting: list[TiltingSystem] = field(default_factory=list)
     reference: Reference | None = None
     rotors: list[Rotor] = field(default_factory=list)
+    body_drag: BodyDrag | None = None
 
     def __post_init__(self) -> None:
         names = [s.name for s in self.surfaces] + [r.name for r in self.rotors]
