@@ -385,3 +385,84 @@ def segments_from_scene(msg: dict) -> np.ndarray:
     """Inverse of :func:`scene_lines`: segments (n, 2, 3) in N."""
     pts = [[p["x"], p["y"], p["z"]] for p in msg["entities"][0]["lines"][0]["points"]]
     return view_to_n(np.asarray(pts, dtype=float).reshape(-1, 3)).reshape(-1, 2, 3)
+
+
+# ----------------------------------------------------------- lifting lines in the vehicle frame
+LINES_STATIC, LINES_MOVING = "lifting_lines", "lifting_lines_moving"
+_C_FB = np.diag([1.0, -1.0, -1.0])  # FLU from FRD (pi about x, its own inverse)
+
+
+def to_vehicle(points_N: np.ndarray, position_N: np.ndarray, q_NB: np.ndarray) -> np.ndarray:
+    """Points (..., 3) in N [m] to the viewer's vehicle frame F (FLU about the reference
+    point): ``p_F = C_FB C_NB^T (p_N - position_N)``."""
+    from vortexhub.core.kinematics.frames import dcm_from_quat
+
+    c = _C_FB @ dcm_from_quat(np.asarray(q_NB, dtype=float)).T
+    return (np.asarray(points_N, dtype=float) - np.asarray(position_N, dtype=float)) @ c.T
+
+
+def from_vehicle(points_F: np.ndarray, position_N: np.ndarray, q_NB: np.ndarray) -> np.ndarray:
+    """Inverse of :func:`to_vehicle`: ``p_N = position_N + C_NB C_BF p_F`` [m]."""
+    from vortexhub.core.kinematics.frames import dcm_from_quat
+
+    c = dcm_from_quat(np.asarray(q_NB, dtype=float)) @ _C_FB
+    return np.asarray(points_F, dtype=float) @ c.T + np.asarray(position_N, dtype=float)
+
+
+def pose_from_transform(msg: dict) -> tuple[np.ndarray, np.ndarray]:
+    """Inverse of :func:`frame_transform`: ``(position_N [m], q_NB)``."""
+    tr, r = msg["translation"], msg["rotation"]
+    q_vf = np.array([r["w"], r["x"], r["y"], r["z"]])
+    conj = np.array([1.0, -1.0, -1.0, -1.0])
+    q_nb = quat_mul(quat_mul(Q_VN * conj, q_vf), Q_BF * conj)
+    return view_to_n(np.array([tr["x"], tr["y"], tr["z"]])), q_nb
+
+
+def _ranges(rows: np.ndarray) -> str:
+    """Sorted row indices as ``a:b,c:d`` (half-open ranges)."""
+    if len(rows) == 0:
+        return ""
+    cut = np.flatnonzero(np.diff(rows) != 1) + 1
+    return ",".join(f"{g[0]}:{g[-1] + 1}" for g in np.split(rows, cut))
+
+
+def _rows(text: str) -> np.ndarray:
+    parts = [p.split(":") for p in text.split(",") if p]
+    return np.concatenate([np.arange(int(a), int(b)) for a, b in parts] or [np.zeros(0, int)])
+
+
+def vehicle_lines(t_ns: int, n: int, parts: Mapping[str, tuple[np.ndarray, np.ndarray]],
+                  deletions: tuple[str, ...] = ()) -> dict:
+    """``foxglove.SceneUpdate`` of lifting-line entities in the vehicle frame (frame-locked).
+
+    Parameters
+    ----------
+    n : int
+        Number of segments of the whole set.
+    parts : mapping
+        Entity id -> ``(rows, segments_F)``: row indices into the set and their segments
+        (len(rows), 2, 3) in F [m]; the rows go into the entity's metadata (``rows``,
+        half-open ranges ``a:b,...``) with ``n``, so that a reader puts the set back together.
+    deletions : tuple of str
+        Entity ids to delete first.
+    """
+    msg = {"deletions": [{"timestamp": _stamp(t_ns), "id": d, "type": 0} for d in deletions],
+           "entities": []}
+    for ident, (rows, seg) in parts.items():
+        ent = scene_lines(t_ns, n_to_view(np.asarray(seg, dtype=float)))["entities"][0]
+        ent.update(frame_id=VEHICLE_FRAME, id=ident, frame_locked=True,
+                   metadata=[{"key": "rows", "value": _ranges(np.asarray(rows))},
+                             {"key": "n", "value": str(int(n))}])
+        msg["entities"].append(ent)
+    return msg
+
+
+def vehicle_lines_parts(msg: dict) -> tuple[list[str], dict[str, tuple[int, np.ndarray,
+                                                                      np.ndarray]]]:
+    """Inverse of :func:`vehicle_lines`: ``(deleted ids, {id: (n, rows, segments_F)})``."""
+    parts = {}
+    for ent in msg["entities"]:
+        meta = {kv["key"]: kv["value"] for kv in ent["metadata"]}
+        seg = n_to_view(segments_from_scene({"entities": [ent]}))  # the points are F
+        parts[ent["id"]] = (int(meta["n"]), _rows(meta["rows"]), seg)
+    return [d["id"] for d in msg["deletions"]], parts

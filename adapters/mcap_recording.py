@@ -6,7 +6,9 @@
 >>> rec.summary["CL"], rec.status["status"]   # doctest: +SKIP
 
 Values come back exactly as they were on the bus (frame N/B, SI units, the signal's dtype and
-shape); the particle field and the lifting lines are converted back from the viewer frame to N.
+shape); the particle field and the lifting lines are converted back from the viewer frame to N
+(lines logged in the vehicle frame are placed with the ``/tf`` pose: to round-off, ~1e-16 of
+the coordinates' magnitude).
 A file cut short (a killed run) is read up to its last complete chunk (``rec.complete`` is
 False and ``rec.recovery_error`` says where it stopped). Reads files through
 ``vortexhub.adapters.mcap`` and decodes messages with ``vortexhub.adapters.mcap_codec``; it
@@ -105,6 +107,8 @@ class Recording:
         self.metadata = self.file.metadata()
         self._cache: dict[str, SignalData] = {}
         self._loaded = False
+        self._lines_F: tuple[np.ndarray, list[np.ndarray]] | None = None
+        self._tf: tuple[np.ndarray, list] | None = None
 
     # ------------------------------------------------------------------ catalogue
     @property
@@ -224,6 +228,8 @@ class Recording:
 
     def _load_special(self, ch: ChannelInfo) -> SignalData:
         layout = ch.metadata["layout"]
+        if layout == "scene_lines" and ch.metadata.get("lines_frame") == codec.VEHICLE_FRAME:
+            return self._vehicle_lines(ch)
         decode = {"pointcloud": codec.particles_from_cloud,
                   "scene_lines": codec.segments_from_scene}.get(layout)
         if decode is None:
@@ -231,14 +237,57 @@ class Recording:
         msgs = self.file.read_json(ch.topic).get(ch.topic, [])
         return _signal(ch.metadata, [t for t, _ in msgs], [decode(o) for _, o in msgs])
 
+    def _vehicle_lines(self, ch: ChannelInfo) -> SignalData:
+        """Lifting lines logged in the vehicle frame: each message's entities put back
+        together (rows from their metadata) and placed in N with the ``/tf`` pose held then."""
+        current: dict[str, tuple[int, np.ndarray, np.ndarray]] = {}
+        times, sets = [], []
+        for t, msg in self.file.read_json(ch.topic).get(ch.topic, []):
+            deleted, parts = codec.vehicle_lines_parts(msg)
+            for d in deleted:
+                current.pop(d, None)
+            current.update(parts)
+            n = max((p[0] for p in parts.values()), default=len(sets[-1]) if sets else 0)
+            full = np.full((n, 2, 3), np.nan)
+            for m, rows, seg in current.values():
+                if m == n:
+                    full[rows] = seg
+            times.append(t)
+            sets.append(full)
+        self._lines_F = (np.asarray(times, dtype=np.int64), sets)
+        return _signal(ch.metadata, times, [self._place(t, F) for t, F in zip(times, sets,
+                                                                                 strict=True)])
+
+    def _place(self, t_ns: int, seg_F: np.ndarray) -> np.ndarray:
+        """Segments in the vehicle frame to N with the ``/tf`` pose held at ``t_ns``."""
+        if self._tf is None:
+            tf = self.file.read_json("/tf").get("/tf", [])
+            self._tf = (np.asarray([t for t, _ in tf], dtype=np.int64),
+                        [codec.pose_from_transform(m) for _, m in tf])
+        i = int(np.searchsorted(self._tf[0], t_ns, side="right")) - 1
+        if i < 0:
+            raise ReplayError(f"{self.path}: no /tf at or before {t_ns / 1e9:g} s to place the "
+                              "lifting lines (logged in the vehicle frame)")
+        return codec.from_vehicle(seg_F, *self._tf[1][i])
+
     def particles(self, t_s: float) -> tuple[float, np.ndarray]:
         """Particle rows (x, y, z, Gx, Gy, Gz, sigma) in N of the last cloud at or before
         ``t_s`` [s]; returns ``(t_cloud [s], rows)``."""
         return self._held(codec.PARTICLES, t_s)
 
     def lifting_lines(self, t_s: float) -> tuple[float, np.ndarray]:
-        """Bound-vortex segments (n, 2, 3) in N held at ``t_s``; ``(t [s], segments)``."""
-        return self._held(codec.LIFTING_LINES, t_s)
+        """Bound-vortex segments (n, 2, 3) in N held at ``t_s``; ``(t [s], segments)``.
+
+        Lines logged in the vehicle frame move with the vehicle: the geometry held at ``t_s``
+        is placed with the ``/tf`` pose held then, and ``t`` is that pose's time."""
+        t_msg, seg = self._held(codec.LIFTING_LINES, t_s)
+        if self._lines_F is None:
+            return t_msg, seg
+        times, sets = self._lines_F
+        t_ns = round(t_s * 1e9)
+        i = int(np.searchsorted(times, t_ns, side="right")) - 1
+        j = int(np.searchsorted(self._tf[0], t_ns, side="right")) - 1
+        return float(self._tf[0][j]) / 1e9, self._place(t_ns, sets[i])
 
     def _held(self, name: str, t_s: float) -> tuple[float, np.ndarray]:
         sig = self.signal(name)

@@ -9,9 +9,11 @@ metadata: ``docs/mcap.md``):
 - ``/aero/particles`` as ``foxglove.PointCloud`` each time its producer publishes a new field
   (the engine does every ``engine.particles_every`` ticks; a tick whose cloud equals the last
   one logged writes nothing), optionally thinned by an ``every`` glob;
-- ``/aero/lifting_lines_N`` as ``foxglove.SceneUpdate`` every ``geometry_every`` ticks when the
-  segments changed since the last one written (static geometry once; the entity's lifetime 0
-  keeps it shown), and ``/tf`` (world -> vehicle) as ``foxglove.FrameTransform`` every
+- ``/aero/lifting_lines_N`` as ``foxglove.SceneUpdate``: where there is a ``/tf``, in the
+  vehicle frame, frame-locked, the static geometry once and the parts that move in that frame
+  (rotor blades) at the ``geometry_every`` ticks where they moved (``lines.py``); without a
+  pose, in ``world`` when the segments changed (the entity's lifetime 0 keeps it shown);
+  ``/tf`` (world -> vehicle) as ``foxglove.FrameTransform`` every
   ``geometry_every`` ticks, in the z-up viewer frame, from the pose the engine flew
   (``aero/position_N``, ``aero/q_NB``), else the driver's ``vehicle/*`` (``pose.py``);
 - metadata ``vortexhub.run`` (clock, case) and ``vortexhub.scenario`` (the resolved config from
@@ -48,6 +50,7 @@ from vortexhub.core.config.base import StrictModel
 from vortexhub.core.config.paths import RunPath, resolve_in_run
 from vortexhub.core.signals import RUN_CONFIG
 from vortexhub.plugins.mcap.foxglove import SCHEMAS
+from vortexhub.plugins.mcap.lines import VehicleLines
 from vortexhub.plugins.mcap.pose import PoseSource
 
 TF_TOPIC = "/tf"
@@ -116,6 +119,7 @@ class McapLogger(Observer):
         self._ticks_seen = 0
         self._last_cloud: np.ndarray | None = None
         self._last_lines: np.ndarray | None = None
+        self._vlines: VehicleLines | None = None
         self._scenario_written = False
 
     def spec(self) -> PluginSpec:
@@ -143,12 +147,14 @@ class McapLogger(Observer):
                              "run folder)") from None
         self._write_run_metadata(ctx)
         used: set[str] = set()
+        self._pose = PoseSource(ctx.signals)
+        if cfg.transforms and self._pose.available:  # lines in the vehicle frame, moved by /tf
+            self._vlines = VehicleLines()
         for sig in ctx.signals.values():
             if not self._selected(sig.name, used):
                 continue
             self._add_signal_channel(sig, ctx)
-        self._pose = PoseSource(ctx.signals)
-        if cfg.transforms and self._pose.available:
+        if self._vlines is not None:
             sid = self._w.add_schema("foxglove.FrameTransform", SCHEMAS["foxglove.FrameTransform"])
             self._tf_cid = self._w.add_channel(TF_TOPIC, sid, {
                 "layout": "frame_transform", "derived_from": self._pose.origin,
@@ -197,7 +203,9 @@ class McapLogger(Observer):
             kind = "particles"
         elif sig.name == codec.LIFTING_LINES:
             sid = self._w.add_schema("foxglove.SceneUpdate", SCHEMAS["foxglove.SceneUpdate"])
-            meta.update(layout="scene_lines", view_frame=codec.VIEW_FRAME_DOC)
+            meta.update(layout="scene_lines", view_frame=codec.VIEW_FRAME_DOC,
+                        lines_frame=codec.VIEW_FRAME if self._vlines is None
+                        else codec.VEHICLE_FRAME)
             kind = "lines"
         else:
             layout = codec.layout_of(sig.name, sig.shape, sig.frame)
@@ -248,6 +256,11 @@ class McapLogger(Observer):
                     continue  # the field the engine holds between publications
                 self._last_cloud = v
                 w.write_json(ch.cid, t, codec.point_cloud(t, v))
+            elif ch.kind == "lines" and self._vlines is not None:
+                pose = self._pose.pose(values, t)
+                msg = None if pose is None else self._vlines.update(t, v, *pose)
+                if msg is not None:  # static geometry once, the moving parts when they move
+                    w.write_json(ch.cid, t, msg)
             elif ch.kind == "lines":
                 if _same(v, self._last_lines):
                     continue  # latched: the viewer keeps the entity (lifetime 0) until it moves

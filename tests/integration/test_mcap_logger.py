@@ -131,6 +131,9 @@ def test_every_signal_round_trips_with_values_times_units_and_frames(tmp_path):
         for i, k in enumerate(kept):
             want = src.emitted[k][sig.name]
             got = data.values[i]
+            if sig.name == "aero/lifting_lines_N":  # vehicle frame and back: round-off only
+                np.testing.assert_allclose(got, want, rtol=0, atol=1e-14, err_msg=str(k))
+                continue
             assert got.dtype == want.dtype and np.array_equal(got, want), (sig.name, k)
     health = rec["bus/health/src"]
     assert np.array_equal(health.values, np.zeros(31, dtype="int64"))

@@ -124,3 +124,15 @@ def test_a_run_with_a_vehicle_has_tf(log):
     assert (tf["parent_frame_id"], tf["child_frame_id"]) == ("world", "vehicle")
     if "swept_wing" in str(log):  # no driver: the engine flies engine.state at v_N = 49.7 m/s
         assert tf["translation"]["y"] == pytest.approx(49.7 * 0.01)  # North is the viewer's y
+
+
+def test_static_geometry_is_sent_once(log):
+    """swept_wing flies a rigid wing at 49.7 m/s: one lifting-line message in the vehicle frame
+    (frame-locked, moved by /tf), not 13 kB per tick."""
+    chans = {ch.topic: msgs for ch, _, msgs in _channels(log)}
+    lines = chans["/aero/lifting_lines_N"]
+    assert lines[0]["entities"][0]["frame_id"] == "vehicle"
+    if "swept_wing" in str(log):
+        assert len(lines) == 1
+    else:  # the elevator turns in the vehicle frame: only its segments are rewritten
+        assert all(e["id"] == "lifting_lines_moving" for m in lines[2:] for e in m["entities"])
