@@ -133,7 +133,6 @@ class VtkWriter(Observer):
 
         t = to_s(snap.t_ns)
         meta = {"time": t, "tick": float(snap.tick)}
-        units = ", ".join(f"{k} [{u}]" for k, u in self.units.items())
         self._used: set[str] = set()
         self._sizes: list[int] = []
         rows = np.asarray(snap.values.get(PARTICLES, ()), dtype=float).reshape(-1, 7)
@@ -147,9 +146,9 @@ class VtkWriter(Observer):
             self.written.append(f)
         if self.has_lines and LIFTING_LINES in snap.values:
             seg = np.asarray(snap.values[LIFTING_LINES], dtype=float).reshape(-1, 2, 3)
-            f = write_segments(self.folder / f"lifting_lines_{snap.tick:06d}", seg,
-                               self._cell_data(snap, len(seg)), field_data=meta,
-                               note=f"{FRAME_NOTE}; cell data: {units}")
+            cells = self._cell_data(snap, len(seg))
+            f = write_segments(self.folder / f"lifting_lines_{snap.tick:06d}", seg, cells,
+                               field_data=meta, note=self._note(cells))
             self.pvd["lifting_lines"].add(f, t)
             self.written.append(f)
         for name in self.panel_sets:
@@ -157,9 +156,10 @@ class VtkWriter(Observer):
                 continue
             quads = np.asarray(snap.values[name], dtype=float).reshape(-1, 4, 3)
             m = len(quads)
+            cells = self._cell_data(snap, m)
             f = write_quads(self.folder / f"{_stem(name)}_{snap.tick:06d}", quads.reshape(-1, 3),
-                            np.arange(4 * m).reshape(m, 4), self._cell_data(snap, m),
-                            field_data=meta, note=f"{FRAME_NOTE}; cell data: {units}")
+                            np.arange(4 * m).reshape(m, 4), cells, field_data=meta,
+                            note=self._note(cells))
             self.pvd[_stem(name)].add(f, t)
             self.written.append(f)
         if self.config.cell_data is not None and self._sizes:
@@ -168,6 +168,11 @@ class VtkWriter(Observer):
                 shapes = {n: tuple(np.shape(snap.values.get(n, ()))) for n in unused}
                 raise ValueError(f"cell_data {shapes}: no lifting-line or panel set of that "
                                  f"length (cells: {sorted(set(self._sizes))})")
+
+    def _note(self, cells: dict[str, np.ndarray]) -> str:
+        """The file's XML comment: the frame, and the unit of each cell array it holds."""
+        arrays = ", ".join(f"{k} [{self.units.get(k, '1')}]" for k in cells)
+        return f"{FRAME_NOTE}; cell data: {arrays or 'none'}"
 
     def _cell_data(self, snap: Snapshot, m: int) -> dict[str, np.ndarray]:
         out = {}

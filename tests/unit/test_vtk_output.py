@@ -229,15 +229,25 @@ def test_meshio_reads_every_vtk_file_a_short_swept_wing_run_writes(tmp_path):
     import vortexhub
 
     run = tmp_path / "run"
-    assert vortexhub.run("swept_wing", ["run.steps=4"], out=run).exit_code == 0
+    assert vortexhub.run("swept_wing", ["run.steps=4", "engine.particles_every=2",
+                                        "plugins.vtk.config.every=2"], out=run).exit_code == 0
     files = sorted((run / "vtk").glob("*.vtu"))
-    assert "lifting_lines" in {f.name.rsplit("_", 1)[0] for f in files}
+    assert {f.name.rsplit("_", 1)[0] for f in files} == {"lifting_lines", "particles"}
     for f in files:
         mesh = meshio.read(f)
         tick = int(f.stem.rsplit("_", 1)[1])
         assert mesh.field_data["tick"].ravel()[0] == tick
         assert mesh.field_data["time"].ravel()[0] == pytest.approx(tick * 0.0025)
-        assert "frame N (North-East-Down, z down" in f.read_bytes()[:400].decode(errors="ignore")
+        head = f.read_bytes()[:600].decode(errors="ignore")
+        assert "frame N (North-East-Down, z down" in head
+        if f.name.startswith("particles"):  # point arrays named, their units in the comment
+            assert set(mesh.point_data) == {"gamma", "gamma_norm", "sigma"}
+            assert "gamma, gamma_norm [m^3/s], sigma [m]" in head
+        else:  # the comment names exactly the cell arrays the file holds, with units
+            arrays = head.split("cell data: ")[1].split(" -->")[0]
+            assert sorted(a.split(" [")[0] for a in arrays.split(", ")) == sorted(
+                mesh.cell_data)
+            assert "wing_cl_span [1]" in arrays and "wing_gamma_span [m^2/s]" in arrays
     for pvd in (run / "vtk").glob("*.pvd"):
         steps = ET.parse(pvd).getroot().findall("Collection/DataSet")
         times = [float(d.get("timestep")) for d in steps]
