@@ -359,6 +359,7 @@ def validate(
 
 
 app.command("fmu-info")(fmu_info)
+app.command("sweep")(__import__("vortexhub.study.cli", fromlist=["x"]).sweep_command)
 
 
 if __name__ == "__main__":  # pragma: no cover
