@@ -81,7 +81,9 @@ class JSBSimPlugin(Plugin):
                                                 k.static_friction, k.dynamic_friction)
                                   for k in c.ground.contacts))
         self.mass_props = mass
-        self.fdm = Journal(JSBSimBody(body, dt=dt, earth=c.earth,
+        # the generated aircraft XML stays in the run folder: <run>/jsbsim/<plugin>/aircraft/
+        keep = None if ctx.run_dir is None else ctx.run_dir / "jsbsim" / self.name
+        self.fdm = Journal(JSBSimBody(body, dt=dt, earth=c.earth, workdir=keep,
                                       integrators=Integrators(**c.integrators.model_dump())))
         self._log = ctx.log
         self._dt_ns = ctx.dt_ns * ctx.period
