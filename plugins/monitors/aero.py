@@ -34,6 +34,7 @@ from vortexhub.core.bus import Observer, PluginSpec, Role, SetupContext, Signal,
 from vortexhub.core.bus.time import to_s
 from vortexhub.core.config.base import StrictModel
 from vortexhub.core.signals import shared
+from vortexhub.plugins.monitors.plotting import new_figure
 from vortexhub.plugins.monitors.reference import SpanwiseReference
 
 SPAN_COORDINATES = ("eta_span", "y_span", "span_y", "eta", "y", "s_span", "r_span")
@@ -328,7 +329,7 @@ class AeroMonitor(Observer):
 
     def _plot_histories(self, path: Path) -> None:
         path.parent.mkdir(parents=True, exist_ok=True)
-        fig = _figure(2, (7.0, 6.0))
+        fig = new_figure((7.0, 6.0))
         axes = fig.subplots(2, 1, sharex=True)
         t = self.times_s
         t0 = t[-self._window(len(t))]
@@ -354,7 +355,7 @@ class AeroMonitor(Observer):
         if not names:
             return
         path.parent.mkdir(parents=True, exist_ok=True)
-        fig = _figure(len(names), (7.0, 2.4 * len(names) + 0.8))
+        fig = new_figure((7.0, 2.4 * len(names) + 0.8))
         axes = np.atleast_1d(fig.subplots(len(names), 1, sharex=True))
         for ax, q in zip(axes, names, strict=True):
             ax.plot(x_last, data["last"][q], label="last step")
@@ -390,16 +391,6 @@ class AeroMonitor(Observer):
                 for which in ("last", "mean"):
                     for q, arr in data[which].items():
                         w.writerow([surf, q, which, *(repr(float(x)) for x in arr)])
-
-
-def _figure(n_rows: int, size: tuple[float, float]):
-    """A matplotlib figure on the Agg canvas (no pyplot, no global backend change)."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=size, layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig
 
 
 def _numeric(s: Signal) -> bool:

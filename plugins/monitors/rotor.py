@@ -60,6 +60,7 @@ from vortexhub.core.bus import Observer, PluginSpec, Role, SetupContext, Signal,
 from vortexhub.core.bus.time import to_s
 from vortexhub.core.config.base import StrictModel
 from vortexhub.core.signals import PATTERNS
+from vortexhub.plugins.monitors.plotting import new_figure
 from vortexhub.plugins.monitors.rotor_reference import RotorReference
 
 __all__ = ["QUANTITIES", "RotorMonitor", "RotorMonitorConfig", "RotorReference"]
@@ -412,7 +413,7 @@ class RotorMonitor(Observer):
         path.parent.mkdir(parents=True, exist_ok=True)
         rev = self.revolutions(rotor)
         mask, _ = self.window(rotor)
-        fig = _figure((7.0, 6.0))
+        fig = new_figure((7.0, 6.0))
         ax_ct, ax_t = fig.subplots(2, 1, sharex=True)
         ref = self.config.reference
         ax_ct.plot(rev, self.history(rotor, "CT"), lw=1.2, label="CT")
@@ -457,7 +458,7 @@ class RotorMonitor(Observer):
         x_key = "r_R" if "r_R" in data else "r_span"
         names = [q for q in ("np_span", "tp_span") if q in data]
         path.parent.mkdir(parents=True, exist_ok=True)
-        fig = _figure((7.0, 2.6 * len(names) + 0.8))
+        fig = new_figure((7.0, 2.6 * len(names) + 0.8))
         axes = np.atleast_1d(fig.subplots(len(names), 1, sharex=True))
         ref = self.config.reference
         for ax, q in zip(axes, names, strict=True):
@@ -484,7 +485,7 @@ class RotorMonitor(Observer):
         if self.config.azimuth_plot is None and not amp > _ASYM_PLOT:
             return
         path.parent.mkdir(parents=True, exist_ok=True)
-        fig = _figure((7.0, 3.6))
+        fig = new_figure((7.0, 3.6))
         ax = fig.subplots()
         order = np.argsort(az)
         ax.plot(np.degrees(az[order]), vals[order], ".-", ms=3, lw=0.8)
@@ -522,13 +523,3 @@ class RotorMonitor(Observer):
             w = csv.writer(fh)
             w.writerow(["rotor", "quantity", "values..."])
             w.writerows(rows)
-
-
-def _figure(size: tuple[float, float]):
-    """A matplotlib figure on the Agg canvas (no pyplot, no global backend change)."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=size, layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig
