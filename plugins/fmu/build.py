@@ -67,6 +67,15 @@ SHIPPED: dict[str, ShippedModel] = {
                         _TRANSLATIONAL),
     "smd_torsion": ShippedModel("smd.c", "smd", "1-DOF torsional spring-mass-damper, "
                                 "twist [rad] driven by a moment [N.m]", _TORSIONAL),
+    "quad_position": ShippedModel("quad_position.c", "quad_position", "quadrotor outer loop: "
+                                  "position/altitude (NED) to thrust [N] and roll/pitch/yaw "
+                                  "set points [rad]"),
+    "quad_attitude": ShippedModel("quad_attitude.c", "quad_attitude", "quadrotor inner loop: "
+                                  "Euler set points [rad] to body torques [N.m]"),
+    "quad_mixer": ShippedModel("quad_mixer.c", "quad_mixer", "quadrotor X mixer: thrust [N] "
+                               "and torques [N.m] to four rpm commands (PX4 numbering)"),
+    "motor_lag": ShippedModel("motor_lag.c", "motor_lag", "first-order lag on four rotor "
+                              "speeds [rpm], exact over the step"),
 }
 
 

@@ -8,7 +8,7 @@
 
 #include <stddef.h>
 
-#define MODEL_MAX_REALS 32
+#define MODEL_MAX_REALS 64
 #define MODEL_MAX_INTS 8
 #define MODEL_MAX_BOOLS 8
 #define VR_INT0 100

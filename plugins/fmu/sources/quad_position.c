@@ -1,0 +1,176 @@
+/* Quadrotor outer loop (position and altitude), NED world frame, sampled at the communication
+ * points with direct feedthrough: the outputs at t_k follow from the inputs at t_k and the
+ * integrator states, which doStep advances (forward Euler, e_k h) over [t_k, t_k+1].
+ *
+ * Altitude (z down): e_z = z_sp - z
+ *   a_z   = kp_z e_z + clamp(ki_z I_z, +-a_int_max) - kd_z vz        (down acceleration [m/s2])
+ *   d     = g - a_z                                                   (thrust / m, vertical part)
+ * Horizontal cascade: v_sp = kp_xy (p_sp - p), |v_sp| <= v_xy_max
+ *   a_h   = kp_vxy (v_sp - v) + clamp(ki_vxy I_v, +-a_int_max) - kd_vxy dv/dt
+ *   (dv/dt the backward difference of the measured velocity over the last step, 0 at first)
+ * Heading frame (rotated by yaw_sp): a_f = cos(psi) a_N + sin(psi) a_E,
+ *                                    a_r = -sin(psi) a_N + cos(psi) a_E
+ * Tilt limit: |a_h| <= d_c tan(tilt_max) with d_c = max(d, 0.1 g) (direction kept).
+ * Attitude (3-2-1 Euler, thrust along -z_B): pitch = atan2(-a_f, d_c),
+ *   roll = atan2(a_r cos(pitch), d_c): the thrust vector m (a_f, a_r, -d_c) in the heading frame.
+ * Thrust: T = clamp(m d / (cos roll cos pitch), thrust_min, thrust_max).
+ * Anti-windup: I_z holds while T is limited in the direction e_z pushes; I_v holds while the
+ * tilt is limited; every integral term is clamped to +-a_int_max.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "model.h"
+
+enum { TIME = 0, X_SP = 1, Y_SP = 2, Z_SP = 3, X = 4, Y = 5, Z = 6, VX = 7, VY = 8, VZ = 9,
+       YAW_SP = 10, THRUST = 11, ROLL_CMD = 12, PITCH_CMD = 13, YAW_CMD = 14, VX_SP = 15,
+       VY_SP = 16, MASS = 17, G = 18, KP_Z = 19, KI_Z = 20, KD_Z = 21, KP_XY = 22,
+       V_XY_MAX = 23, KP_VXY = 24, KI_VXY = 25, KD_VXY = 26, TILT_MAX = 27, THRUST_MIN = 28,
+       THRUST_MAX = 29, A_INT_MAX = 30,
+       /* internal states */
+       I_Z = 31, I_N = 32, I_E = 33, VX_PREV = 34, VY_PREV = 35, H_PREV = 36 };
+enum { N_STEPS = 0, HAS_PREV = 1 };
+
+const int MODEL_NR = 37, MODEL_NI = 2, MODEL_NB = 0;
+
+void model_defaults(ModelData *m) {
+    memset(m, 0, sizeof(*m));
+    double *r = m->r;
+    r[MASS] = 1.2;
+    r[G] = 9.80665;
+    r[KP_Z] = 4.0;
+    r[KI_Z] = 2.0;
+    r[KD_Z] = 2.8;
+    r[KP_XY] = 1.0;
+    r[V_XY_MAX] = 3.0;
+    r[KP_VXY] = 2.0;
+    r[KI_VXY] = 0.5;
+    r[KD_VXY] = 0.0;
+    r[TILT_MAX] = 0.5235987755982988;
+    r[THRUST_MIN] = 1.0;
+    r[THRUST_MAX] = 25.0;
+    r[A_INT_MAX] = 3.0;
+}
+
+static double clamp(double u, double lo, double hi) { return u < lo ? lo : (u > hi ? hi : u); }
+
+static int check_parameters(const double *r, char *msg, size_t n) {
+    if (!(r[MASS] > 0.0)) {
+        snprintf(msg, n, "mass must be > 0 kg (got %.9g)", r[MASS]);
+        return MODEL_ERROR;
+    }
+    if (!(r[G] > 0.0)) {
+        snprintf(msg, n, "g must be > 0 m/s2 (got %.9g)", r[G]);
+        return MODEL_ERROR;
+    }
+    if (!(r[TILT_MAX] > 0.0 && r[TILT_MAX] < 1.5707963267948966)) {
+        snprintf(msg, n, "tilt_max must be in (0, pi/2) rad (got %.9g)", r[TILT_MAX]);
+        return MODEL_ERROR;
+    }
+    if (!(r[THRUST_MIN] >= 0.0 && r[THRUST_MAX] > r[THRUST_MIN])) {
+        snprintf(msg, n, "need 0 <= thrust_min < thrust_max (got %.9g, %.9g N)", r[THRUST_MIN],
+                 r[THRUST_MAX]);
+        return MODEL_ERROR;
+    }
+    if (!(r[V_XY_MAX] > 0.0) || !(r[A_INT_MAX] >= 0.0)) {
+        snprintf(msg, n, "v_xy_max must be > 0 and a_int_max >= 0 (got %.9g, %.9g)",
+                 r[V_XY_MAX], r[A_INT_MAX]);
+        return MODEL_ERROR;
+    }
+    return MODEL_OK;
+}
+
+/* What the control law needs beyond its outputs: the errors and the saturation flags. */
+typedef struct {
+    double e_z, e_vn, e_ve;
+    double thrust_raw;
+    int tilt_limited;
+} Law;
+
+static Law control(ModelData *m) {
+    double *r = m->r;
+    Law w;
+    double lim = r[A_INT_MAX];
+    /* altitude */
+    w.e_z = r[Z_SP] - r[Z];
+    double a_z = r[KP_Z] * w.e_z + clamp(r[KI_Z] * r[I_Z], -lim, lim) - r[KD_Z] * r[VZ];
+    double d = r[G] - a_z;
+    /* horizontal position -> velocity set point */
+    double vn_sp = r[KP_XY] * (r[X_SP] - r[X]), ve_sp = r[KP_XY] * (r[Y_SP] - r[Y]);
+    double v_sp = hypot(vn_sp, ve_sp);
+    if (v_sp > r[V_XY_MAX]) {
+        vn_sp *= r[V_XY_MAX] / v_sp;
+        ve_sp *= r[V_XY_MAX] / v_sp;
+    }
+    r[VX_SP] = vn_sp;
+    r[VY_SP] = ve_sp;
+    /* velocity -> acceleration */
+    w.e_vn = vn_sp - r[VX];
+    w.e_ve = ve_sp - r[VY];
+    double dvn = 0.0, dve = 0.0;
+    if (m->i[HAS_PREV] && r[H_PREV] > 0.0) {
+        dvn = (r[VX] - r[VX_PREV]) / r[H_PREV];
+        dve = (r[VY] - r[VY_PREV]) / r[H_PREV];
+    }
+    double a_n = r[KP_VXY] * w.e_vn + clamp(r[KI_VXY] * r[I_N], -lim, lim) - r[KD_VXY] * dvn;
+    double a_e = r[KP_VXY] * w.e_ve + clamp(r[KI_VXY] * r[I_E], -lim, lim) - r[KD_VXY] * dve;
+    /* heading frame, tilt limit */
+    double c = cos(r[YAW_SP]), s = sin(r[YAW_SP]);
+    double a_f = c * a_n + s * a_e, a_r = -s * a_n + c * a_e;
+    double d_c = fmax(d, 0.1 * r[G]);
+    double a_h = hypot(a_f, a_r), a_h_max = d_c * tan(r[TILT_MAX]);
+    w.tilt_limited = a_h > a_h_max;
+    if (w.tilt_limited) {
+        a_f *= a_h_max / a_h;
+        a_r *= a_h_max / a_h;
+    }
+    double pitch = atan2(-a_f, d_c);
+    double roll = atan2(a_r * cos(pitch), d_c);
+    r[PITCH_CMD] = pitch;
+    r[ROLL_CMD] = roll;
+    r[YAW_CMD] = r[YAW_SP];
+    w.thrust_raw = r[MASS] * d / (cos(roll) * cos(pitch));
+    r[THRUST] = clamp(w.thrust_raw, r[THRUST_MIN], r[THRUST_MAX]);
+    return w;
+}
+
+void model_outputs(ModelData *m) { (void)control(m); }
+
+int model_exit_init(ModelData *m, char *msg, size_t n) {
+    m->r[I_Z] = m->r[I_N] = m->r[I_E] = 0.0;
+    m->i[N_STEPS] = 0;
+    m->i[HAS_PREV] = 0;
+    int status = check_parameters(m->r, msg, n);
+    if (status == MODEL_OK) (void)control(m);
+    return status;
+}
+
+/* One integrator: I + e h, clamped so that |ki I| <= lim. */
+static double integrate(double integral, double e, double h, double ki, double lim) {
+    double next = integral + e * h;
+    if (ki > 0.0) next = clamp(next, -lim / ki, lim / ki);
+    return next;
+}
+
+int model_step(ModelData *m, double t, double h, char *msg, size_t n) {
+    (void)t;
+    double *r = m->r;
+    int status = check_parameters(r, msg, n);
+    if (status != MODEL_OK) return status;
+    Law w = control(m);
+    /* down error > 0 asks for less thrust: hold I_z while the thrust is limited that way */
+    int z_held = (w.thrust_raw < r[THRUST_MIN] && w.e_z > 0.0) ||
+                 (w.thrust_raw > r[THRUST_MAX] && w.e_z < 0.0);
+    if (!z_held) r[I_Z] = integrate(r[I_Z], w.e_z, h, r[KI_Z], r[A_INT_MAX]);
+    if (!w.tilt_limited) {
+        r[I_N] = integrate(r[I_N], w.e_vn, h, r[KI_VXY], r[A_INT_MAX]);
+        r[I_E] = integrate(r[I_E], w.e_ve, h, r[KI_VXY], r[A_INT_MAX]);
+    }
+    r[VX_PREV] = r[VX];
+    r[VY_PREV] = r[VY];
+    r[H_PREV] = h;
+    m->i[HAS_PREV] = 1;
+    m->i[N_STEPS] += 1;
+    return MODEL_OK;
+}
