@@ -170,12 +170,14 @@ class RemotePlugin(Plugin):
         try:
             return parse_reply(data)
         except ProtocolError as exc:
+            self._broken = True  # it speaks something else: do not wait for it again
             raise RemoteCallError(f"{where}: {exc}") from None
 
     def _outputs(self, msg, op: str, tick: int) -> dict[str, np.ndarray]:
         try:
             return check_values(msg.values, self._spec.outputs, "outputs")
         except ProtocolError as exc:
+            self._broken = True
             raise RemoteCallError(f"peer '{self.peer}' in {op} at tick {tick}: malformed "
                                   f"reply: {exc}") from None
 
