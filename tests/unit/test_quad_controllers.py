@@ -12,6 +12,7 @@ about h/2: |error| <= (h/2) max|y'| + O(h^2). The bound used is 0.75 h max|y'| (
 """
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -439,3 +440,22 @@ def test_the_four_fmus_chained_on_the_bus(quad, version, monkeypatch, tmp_path):
     climb = math.sqrt(1.2 * (G + 4.0) / 4 / 8.13e-8)
     rpm = [float(last[f"vehicle/rpm/m{i}"]) for i in range(1, 5)]
     assert max(rpm) - min(rpm) < 1e-9 * climb and 6000.0 < rpm[0] < climb
+
+
+def test_the_quadrotor_vehicle_matches_the_mixer_convention():
+    # configs/vehicles/quadrotor.yaml against the mixer's defaults: rotor r<i> (system m<i>) at
+    # the mixer's (x_i, y_i), thrusting along -z_B, and spinning as dir_i says (the engine's
+    # sense: CW = angular velocity along axis_B, so dir_i (-z_B) = sense_sign axis_B).
+    import yaml
+
+    path = Path(__file__).resolve().parents[2] / "configs" / "vehicles" / "quadrotor.yaml"
+    rotors = yaml.safe_load(path.read_text())["rotors"]
+    lx = ly = 0.225 * math.sin(math.pi / 4)
+    xy = {1: (lx, ly), 2: (-lx, -ly), 3: (lx, -ly), 4: (-lx, ly)}
+    for i, d in zip(range(1, 5), (1, 1, -1, -1), strict=True):
+        rotor = rotors[f"r{i}"]
+        assert rotor["system"] == f"m{i}"
+        np.testing.assert_allclose(rotor["position_B"][:2], xy[i], atol=1e-6)
+        np.testing.assert_array_equal(rotor["axis_B"], [0.0, 0.0, -1.0])
+        sense = 1 if rotor["sense"] == "CW" else -1
+        np.testing.assert_array_equal(sense * np.array(rotor["axis_B"]), [0.0, 0.0, -d])
