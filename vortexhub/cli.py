@@ -360,6 +360,7 @@ def validate(
 
 app.command("fmu-info")(fmu_info)
 app.command("sweep")(__import__("vortexhub.study.cli", fromlist=["x"]).sweep_command)
+app.command("plot-maneuver")(__import__("vortexhub.maneuver_plot", fromlist=["x"]).plot_maneuver)
 
 
 if __name__ == "__main__":  # pragma: no cover
