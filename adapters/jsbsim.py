@@ -55,12 +55,18 @@ import tempfile
 import threading
 import warnings
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
-from vortexhub.adapters.jsbsim_aircraft import RigidBody, Units, aircraft_xml
+from vortexhub.adapters.jsbsim_aircraft import (
+    ExistingAircraft,
+    RigidBody,
+    Units,
+    aircraft_xml,
+    prepare_aircraft,
+)
 from vortexhub.adapters.jsbsim_state import (
     InitialState,
     State,
@@ -177,8 +183,10 @@ class JSBSimBody:
 
     Parameters
     ----------
-    body : RigidBody
-        Mass properties (and optional ground contacts).
+    body : RigidBody or ExistingAircraft
+        Mass properties (and optional ground contacts) of a generated aircraft, or an existing
+        JSBSim aircraft (its own mass, contacts, propulsion and, unless switched off,
+        aerodynamics; the bus loads act at its reference point).
     dt : float
         JSBSim's time step [s] (``set_dt``; ``simulation/dt`` is read-only).
     earth : {'flat', 'wgs84'}
@@ -196,7 +204,6 @@ class JSBSimBody:
 
     def __init__(self, body: RigidBody, dt: float, earth: str = "flat",
                  integrators: Integrators | None = None, workdir: str | Path | None = None):
-        import jsbsim
 
         if not (math.isfinite(dt) and dt > 0):
             raise ValueError(f"dt: expected a positive time step [s], got {dt}")
@@ -208,21 +215,21 @@ class JSBSimBody:
         self._own_dir = workdir is None
         self.root = Path(tempfile.mkdtemp(prefix="vortexhub_jsbsim_") if workdir is None
                          else workdir)
-        folder = self.root / "aircraft" / body.name
-        folder.mkdir(parents=True, exist_ok=True)
-        (folder / f"{body.name}.xml").write_text(aircraft_xml(body, earth))
-        jsbsim.FGJSBBase().debug_lvl = 0  # no banner, no echo of the files
-        self.fdm = jsbsim.FGFDMExec(str(self.root))
-        self.fdm.set_debug_level(0)
-        self.fdm.disable_output()
-        try:
-            loaded = self.fdm.load_model(body.name)
-        except jsbsim.BaseError as exc:
-            raise JSBSimError(f"JSBSim could not load the generated model {folder}: {exc}\n"
-                              + self._log_tail()) from exc
-        if not loaded:
-            raise JSBSimError(f"JSBSim could not load the generated model {folder}:\n"
-                              + self._log_tail())
+        existing = isinstance(body, ExistingAircraft)  # its own file, the bus loads added
+        name = body.model if existing else body.name
+        if existing:
+            ref_in = np.asarray(prepare_aircraft(body, self.root, earth))
+            cg_in = self._load(name)
+            if (isinstance(body.reference, str) and body.reference.upper() == "CG"
+                    and not np.array_equal(cg_in, ref_in)):  # the CG with point masses, fuel
+                ref_in = np.asarray(prepare_aircraft(replace(body, reference=tuple(cg_in)),
+                                                     self.root, earth))
+                cg_in = self._load(name)
+        else:
+            folder = self.root / "aircraft" / name
+            folder.mkdir(parents=True, exist_ok=True)
+            (folder / f"{name}.xml").write_text(aircraft_xml(body, earth))
+            self._load(name)
         self._catalogue = {c.split(" (")[0]: c for c in self.fdm.get_property_catalog()}
         for name, code in codes.items():
             self._node(name, write=True).set_double_value(float(code))
@@ -247,9 +254,36 @@ class JSBSimBody:
         self._evaluated = np.zeros(6)  # the loads JSBSim's forces were last evaluated with
         self._C_N_E = np.eye(3)
         self._r0_E = np.zeros(3)
-        self.cg_B = np.asarray(body.cg_B, dtype=float)
+        if existing:  # the CG at load relative to the reference point, in B
+            d = cg_in - ref_in
+            self.cg_B = np.array([-d[0], d[1], -d[2]]) * Units.M_PER_IN
+        else:
+            self.cg_B = np.asarray(body.cg_B, dtype=float)
         self._cg_offset = bool(np.any(self.cg_B != 0.0))
         self.initialized = False
+
+    def _load(self, name: str) -> np.ndarray:
+        """A fresh FGFDMExec on ``self.root`` with the model ``name`` loaded; returns the CG
+        in the structural frame [in] (an existing aircraft: after a first ``run_ic``, which
+        computes the mass balance with point masses and fuel)."""
+        import jsbsim
+
+        folder = self.root / "aircraft" / name
+        jsbsim.FGJSBBase().debug_lvl = 0  # no banner, no echo of the files
+        self.fdm = jsbsim.FGFDMExec(str(self.root))
+        self.fdm.set_debug_level(0)
+        self.fdm.disable_output()
+        try:
+            loaded = self.fdm.load_model(name)
+        except jsbsim.BaseError as exc:
+            raise JSBSimError(f"JSBSim could not load the model {folder}: {exc}\n"
+                              + self._log_tail()) from exc
+        if not loaded:
+            raise JSBSimError(f"JSBSim could not load the model {folder}:\n"
+                              + self._log_tail())
+        if isinstance(self.body, ExistingAircraft):
+            self.fdm.run_ic()
+        return _array(self.fdm.get_mass_balance().get_xyz_cg).reshape(3)
 
     # ----------------------------------------------------------------------------- properties
     def _log_tail(self, n: int = 20) -> str:

@@ -16,10 +16,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
-__all__ = ["FLAT_RADIUS_FT", "GroundContact", "RigidBody", "Units", "aircraft_xml"]
+__all__ = ["FLAT_RADIUS_FT", "ExistingAircraft", "GroundContact", "RigidBody", "Units",
+           "aircraft_xml", "prepare_aircraft"]
 
 
 class Units:
@@ -117,6 +119,17 @@ def _loc(tag: str, p_B, name: str | None = None) -> str:
     return (f'<{tag}{attr} unit="IN"><x>{x!r}</x><y>{y!r}</y><z>{z!r}</z></{tag}>')
 
 
+def _flat_planet() -> str:
+    """The ``<planet>`` of the flat Earth: a non-rotating sphere of radius
+    :data:`FLAT_RADIUS_FT`, no J2, standard gravity at sea level."""
+    gm = Units.G0 / Units.M_PER_FT * FLAT_RADIUS_FT**2
+    return (f'<planet name="flat-nonrotating">'
+            f'<semimajor_axis unit="FT">{FLAT_RADIUS_FT!r}</semimajor_axis>'
+            f'<semiminor_axis unit="FT">{FLAT_RADIUS_FT!r}</semiminor_axis>'
+            f'<rotation_rate unit="RAD/SEC">0.0</rotation_rate>'
+            f'<GM unit="FT3/SEC2">{gm!r}</GM><J2>0.0</J2></planet>')
+
+
 def aircraft_xml(body: RigidBody, earth: str) -> str:
     """The JSBSim aircraft definition of ``body`` (English units, written here only).
 
@@ -137,12 +150,7 @@ def aircraft_xml(body: RigidBody, earth: str) -> str:
     weight_lb = body.mass / Units.KG_PER_SLUG * Units.JSBSIM_SLUG_TO_LB
     planet = ""
     if earth == "flat":
-        gm = Units.G0 / Units.M_PER_FT * FLAT_RADIUS_FT**2
-        planet = (f'<planet name="flat-nonrotating">'
-                  f'<semimajor_axis unit="FT">{FLAT_RADIUS_FT!r}</semimajor_axis>'
-                  f'<semiminor_axis unit="FT">{FLAT_RADIUS_FT!r}</semiminor_axis>'
-                  f'<rotation_rate unit="RAD/SEC">0.0</rotation_rate>'
-                  f'<GM unit="FT3/SEC2">{gm!r}</GM><J2>0.0</J2></planet>')
+        planet = _flat_planet()
     elif earth != "wgs84":
         raise ValueError(f"earth = {earth!r}: expected 'flat' or 'wgs84'")
     contacts = []
@@ -194,3 +202,129 @@ def aircraft_xml(body: RigidBody, earth: str) -> str:
  </aerodynamics>
 </fdm_config>
 """
+
+
+# ------------------------------------------------------------------ an existing JSBSim aircraft
+_NAMED_POINTS = ("CG", "AERORP", "VRP", "EYEPOINT")
+_IN_PER = {"IN": 1.0, "FT": 12.0, "M": 1.0 / Units.M_PER_IN, "CM": 0.01 / Units.M_PER_IN,
+           "MM": 0.001 / Units.M_PER_IN}
+
+
+@dataclass(frozen=True)
+class ExistingAircraft:
+    """An existing JSBSim aircraft flown under the bus loads.
+
+    Attributes
+    ----------
+    folder : str or Path
+        The aircraft folder (``<root>/aircraft/<name>``, holding ``<name>.xml``); the engines
+        and systems it names are looked up in ``<root>/engine`` and ``<root>/systems``, as
+        JSBSim does.
+    reference : str or tuple of 3 float
+        The body reference point (origin of B, where the bus loads act and the point whose
+        position is published): a named location of the file (``CG``: the CG at load,
+        ``AERORP``, ``VRP``, ``EYEPOINT``) or a point in JSBSim's structural frame [in]. The
+        engine's vehicle geometry must use the same point.
+    aero : bool
+        Keep the aircraft's own aerodynamics (the bus loads add to them); False replaces its
+        ``<aerodynamics>`` by empty axes, so the engine's loads are the only aerodynamics.
+    name : str or None
+        Model name (the file stem); default: the folder's name.
+    """
+
+    folder: str | Path
+    reference: str | tuple[float, float, float] = "CG"
+    aero: bool = True
+    name: str | None = None
+
+    @property
+    def model(self) -> str:
+        """The model name (file stem)."""
+        return self.name or Path(self.folder).name
+
+
+def _location_in(el) -> tuple[float, float, float]:
+    """A ``<location>`` element in structural inches."""
+    unit = (el.get("unit") or "IN").upper()
+    if unit not in _IN_PER:
+        raise ValueError(f"location unit {unit!r}: expected one of {', '.join(_IN_PER)}")
+    return tuple(float(el.findtext(k, "0")) * _IN_PER[unit] for k in "xyz")
+
+
+def prepare_aircraft(src: ExistingAircraft, root, earth: str) -> tuple[float, float, float]:
+    """Copy an existing aircraft into the JSBSim root ``root`` and add the bus loads to it.
+
+    Writes ``root/aircraft/<name>/`` (every file of the folder, its ``<name>.xml`` edited) and
+    copies the source root's ``engine`` and ``systems`` folders: the run folder then holds what
+    was flown. The edits: an ``<external_reactions>`` force ``vh_force`` (BODY frame, lbf) and
+    moment ``vh_moment`` (lbf ft) at the reference point, appended to any the aircraft has;
+    without ``aero``, empty aerodynamic axes; with ``earth = 'flat'``, the flat planet of
+    :func:`aircraft_xml`.
+
+    Returns
+    -------
+    tuple of 3 float
+        The reference point in JSBSim's structural frame [in] (for ``reference: CG``: the
+        file's CG location; JSBSim's CG at load, with point masses, is read after loading).
+
+    Raises
+    ------
+    ValueError
+        A missing folder or file, a file that is not a JSBSim aircraft, an unknown named
+        reference point; the message names the file.
+    """
+    import shutil
+    import xml.etree.ElementTree as ET
+
+    folder, root = Path(src.folder), Path(root)
+    xml = folder / f"{src.model}.xml"
+    if not xml.is_file():
+        raise ValueError(f"aircraft folder {folder}: no {xml.name} (a JSBSim aircraft folder "
+                         "holds <name>.xml; give name: if the stem differs)")
+    try:
+        tree = ET.parse(xml)
+    except ET.ParseError as exc:
+        raise ValueError(f"{xml}: not valid XML ({exc})") from None
+    fdm = tree.getroot()
+    if fdm.tag != "fdm_config":
+        raise ValueError(f"{xml}: not a JSBSim aircraft (root element <{fdm.tag}>, expected "
+                         "<fdm_config>)")
+    if isinstance(src.reference, str):
+        key = src.reference.upper()
+        if key not in _NAMED_POINTS:
+            raise ValueError(f"reference {src.reference!r}: expected one of "
+                             f"{', '.join(_NAMED_POINTS)} or a structural point [in]")
+        where = "mass_balance" if key == "CG" else "metrics"
+        el = fdm.find(f"{where}/location[@name='{key}']")
+        if el is None:
+            raise ValueError(f"{xml}: no <location name=\"{key}\"> in <{where}>")
+        ref = _location_in(el)
+    else:
+        ref = tuple(float(v) for v in src.reference)
+    ext = fdm.find("external_reactions")
+    if ext is None:
+        ext = ET.SubElement(fdm, "external_reactions")
+    x, y, z = ref
+    loc = f'<location unit="IN"><x>{x!r}</x><y>{y!r}</y><z>{z!r}</z></location>'
+    ext.append(ET.fromstring(f'<force name="vh_force" frame="BODY" unit="LBS">{loc}'
+                             "<direction><x>1</x><y>0</y><z>0</z></direction></force>"))
+    ext.append(ET.fromstring('<moment name="vh_moment" frame="BODY" unit="LBSFT"><direction>'
+                             "<x>1</x><y>0</y><z>0</z></direction></moment>"))
+    if not src.aero:
+        aero = fdm.find("aerodynamics")
+        if aero is not None:
+            fdm.remove(aero)
+        fdm.append(ET.fromstring("<aerodynamics>" + "".join(
+            f'<axis name="{a}"/>' for a in ("DRAG", "SIDE", "LIFT", "ROLL", "PITCH", "YAW"))
+            + "</aerodynamics>"))
+    if earth == "flat":
+        for old in fdm.findall("planet"):
+            fdm.remove(old)
+        fdm.insert(1, ET.fromstring(_flat_planet()))
+    dst = root / "aircraft" / src.model
+    shutil.copytree(folder, dst, dirs_exist_ok=True)
+    tree.write(dst / xml.name, encoding="unicode", xml_declaration=True)
+    for sub in ("engine", "systems"):
+        if (folder.parent.parent / sub).is_dir():
+            shutil.copytree(folder.parent.parent / sub, root / sub, dirs_exist_ok=True)
+    return ref
