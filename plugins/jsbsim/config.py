@@ -42,6 +42,7 @@ from vortexhub.adapters.jsbsim import INTEGRATORS, Integrators
 from vortexhub.core.config.base import StrictModel
 from vortexhub.core.config.mass import MassProperties
 from vortexhub.core.kinematics.timefunc import Quantity
+from vortexhub.plugins.jsbsim.aircraft import AircraftSettings
 
 __all__ = ["ContactSettings", "GroundSettings", "InitialSettings", "IntegratorSettings",
            "JSBSimConfig"]
@@ -160,6 +161,16 @@ class JSBSimConfig(StrictModel):
     earth: Literal["flat", "wgs84"] = "flat"
     mass: MassProperties | None = None
     vehicle: str | None = None
+    aircraft: AircraftSettings | None = None  # an existing JSBSim aircraft (aircraft.py)
+
+    @field_validator("aircraft")
+    @classmethod
+    def _own_mass(cls, value, info: ValidationInfo):
+        if value is not None and (info.data.get("mass") or info.data.get("vehicle")):
+            raise ValueError("an existing aircraft has its own mass: leave 'mass' and "
+                             "'vehicle' out beside 'aircraft'")
+        return value
+
     initial: InitialSettings = Field(default_factory=InitialSettings)
     integrators: IntegratorSettings = Field(default_factory=IntegratorSettings)
     substeps: int = Field(1, ge=1)

@@ -63,28 +63,39 @@ class JSBSimPlugin(Plugin):
                 shared("fdm/gamma"),
                 shared("atmo/rho", doc="standard-atmosphere density at the vehicle")]
         # mass properties: config.mass (or config.vehicle's mass block), else the engine's
-        requires = [] if c.mass is not None else [MASS]
+        requires = [] if c.mass is not None or c.aircraft is not None else [MASS]
         return PluginSpec(inputs=ins, outputs=outs, feedthrough=False, requires=requires,
                           doc=self.doc_line())
 
     # ----------------------------------------------------------------------------- lifecycle
     def setup(self, ctx: SetupContext) -> None:
-        from vortexhub.adapters.jsbsim import Integrators, JSBSimBody
         from vortexhub.adapters.jsbsim_aircraft import GroundContact, RigidBody
 
         c = self.config
-        mass = self._mass(ctx)
         dt = ctx.dt_ns * ctx.period / 1e9 / c.substeps
+        if c.aircraft is not None:  # an existing aircraft: its own mass (aircraft.py)
+            return self._setup_fdm(ctx, c.aircraft.source(), dt)
+        mass = self._mass(ctx)
         body = RigidBody(
             mass=float(mass.mass), inertia_B=mass.tensor(), cg_B=tuple(mass.cg()),
             ground_contacts=tuple(GroundContact(tuple(k.position_B), k.spring, k.damping,
                                                 k.static_friction, k.dynamic_friction)
                                   for k in c.ground.contacts))
         self.mass_props = mass
-        # the generated aircraft XML stays in the run folder: <run>/jsbsim/<plugin>/aircraft/
+        self._setup_fdm(ctx, body, dt)
+
+    def _setup_fdm(self, ctx: SetupContext, body, dt: float) -> None:
+        from vortexhub.adapters.jsbsim import Integrators, JSBSimBody
+
+        c = self.config
+        # the aircraft XML JSBSim flies stays in the run folder: <run>/jsbsim/<plugin>/aircraft/
         keep = None if ctx.run_dir is None else ctx.run_dir / "jsbsim" / self.name
         self.fdm = Journal(JSBSimBody(body, dt=dt, earth=c.earth, workdir=keep,
                                       integrators=Integrators(**c.integrators.model_dump())))
+        if c.aircraft is not None:
+            m, J = self.fdm.mass_properties()
+            self.mass_props = MassProperties(mass=m, cg_B=tuple(self.fdm.cg_B),
+                                             inertia_B=J.tolist())
         self._log = ctx.log
         self._dt_ns = ctx.dt_ns * ctx.period
         self._const = np.array([*c.constant_force_B, *c.constant_moment_B], dtype=float)
