@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import json
 import struct
+import sys
 from collections.abc import Mapping
 from typing import Any
 
@@ -50,7 +51,6 @@ DTYPES: dict[int, np.dtype] = {code: np.dtype(name).newbyteorder("<") for code, 
     1: "bool", 2: "int8", 3: "int16", 4: "int32", 5: "int64", 6: "uint8", 7: "uint16",
     8: "uint32", 9: "uint64", 10: "float16", 11: "float32", 12: "float64", 13: "complex64",
     14: "complex128"}.items()}
-_CODE_OF = {np.dtype(dt).name: c for c, dt in DTYPES.items()}
 
 
 class DecodeError(ValueError):
@@ -79,6 +79,11 @@ class Message:
         return f"Message({self.header!r}, {sorted(self.values)!r})"
 
 
+_LITTLE = sys.byteorder == "little"
+_CODE_BY_DTYPE = {dt.newbyteorder("="): c for c, dt in DTYPES.items()}
+_U16, _U32, _U8x2 = struct.Struct("<H"), struct.Struct("<I"), struct.Struct("<BB")
+
+
 def _as_array(name: str, value: Any) -> np.ndarray:
     """A value as an array of a protocol dtype (Python scalars to their 64-bit dtypes)."""
     if isinstance(value, bool):
@@ -90,9 +95,9 @@ def _as_array(name: str, value: Any) -> np.ndarray:
     if isinstance(value, complex):
         return np.asarray(value, dtype=np.complex128)
     arr = np.asarray(value)
-    if arr.dtype.name not in _CODE_OF:
+    if arr.dtype.newbyteorder("=") not in _CODE_BY_DTYPE:
         raise TypeError(f"value '{name}': dtype {arr.dtype} cannot be sent (protocol dtypes: "
-                        f"{', '.join(sorted(_CODE_OF))})")
+                        f"{', '.join(sorted(dt.name for dt in DTYPES.values()))})")
     if arr.ndim > MAX_NDIM:
         raise TypeError(f"value '{name}': {arr.ndim} dimensions (at most {MAX_NDIM})")
     return arr
@@ -110,42 +115,33 @@ def encode(header: Mapping[str, Any] | None = None,
     head = json.dumps(dict(header or {}), separators=(",", ":"), allow_nan=False).encode()
     if len(head) > MAX_HEADER:
         raise TypeError(f"header of {len(head)} bytes (at most {MAX_HEADER})")
-    values = dict(values or {})
+    values = values or {}
     parts = [MAGIC, struct.pack("<HI", PROTOCOL_VERSION, len(head)), head,
-             struct.pack("<I", len(values))]
+             _U32.pack(len(values))]
     for name, value in values.items():
         raw_name = str(name).encode()
         if len(raw_name) > MAX_NAME:
             raise TypeError(f"value name of {len(raw_name)} bytes (at most {MAX_NAME})")
-        parts.append(struct.pack("<H", len(raw_name)) + raw_name)
         if isinstance(value, str):
             raw = value.encode()
-            parts.append(struct.pack("<BI", TAG_STRING, len(raw)) + raw)
+            parts.append(struct.pack(f"<H{len(raw_name)}sBI", len(raw_name), raw_name,
+                                     TAG_STRING, len(raw)))
+            parts.append(raw)
             continue
         arr = _as_array(name, value)
-        code = _CODE_OF[arr.dtype.name]
-        parts.append(struct.pack(f"<BBB{arr.ndim}Q", TAG_ARRAY, code, arr.ndim, *arr.shape))
-        parts.append(np.ascontiguousarray(arr, dtype=DTYPES[code]).tobytes())
+        code = _CODE_BY_DTYPE[arr.dtype.newbyteorder("=")]
+        parts.append(struct.pack(f"<H{len(raw_name)}sBBB{arr.ndim}Q", len(raw_name), raw_name,
+                                 TAG_ARRAY, code, arr.ndim, *arr.shape))
+        order = arr.dtype.byteorder
+        if not (arr.flags.c_contiguous and (order in "<|" or (order == "=" and _LITTLE))):
+            arr = np.ascontiguousarray(arr, dtype=DTYPES[code])
+        parts.append(arr.tobytes())
     return b"".join(parts)
 
 
-class _Reader:
-    """Bounds-checked reading of a message's bytes."""
-
-    def __init__(self, data: bytes):
-        self.data = memoryview(data)
-        self.pos = 0
-
-    def take(self, n: int, what: str) -> memoryview:
-        if n < 0 or self.pos + n > len(self.data):
-            raise DecodeError(f"truncated message: {what} needs {n} bytes at offset "
-                              f"{self.pos}, {len(self.data) - self.pos} left")
-        out = self.data[self.pos:self.pos + n]
-        self.pos += n
-        return out
-
-    def unpack(self, fmt: str, what: str) -> tuple:
-        return struct.unpack(fmt, self.take(struct.calcsize(fmt), what))
+def _truncated(data: bytes, pos: int, n: int, what: str) -> DecodeError:
+    return DecodeError(f"truncated message: {what} needs {n} bytes at offset {pos}, "
+                       f"{len(data) - pos} left")
 
 
 def decode(data: bytes | bytearray | memoryview) -> Message:
@@ -157,52 +153,80 @@ def decode(data: bytes | bytearray | memoryview) -> Message:
         For a wrong magic or version, a truncated or oversized field, an unknown tag or dtype
         code, a duplicate name, invalid UTF-8 or JSON, or bytes after the last value.
     """
-    r = _Reader(bytes(data) if not isinstance(data, bytes) else data)
-    if bytes(r.take(4, "magic")) != MAGIC:
+    data = data if isinstance(data, bytes) else bytes(data)
+    if 0 + 10 > len(data):
+        raise _truncated(data, 0, 10, "magic, version and header length")
+    if data[:4] != MAGIC:
         raise DecodeError("not a vortexhub message (magic is not b'VXHB')")
-    version, n_head = r.unpack("<HI", "version and header length")
+    version, n_head = struct.unpack_from("<HI", data, 4)
     if version != PROTOCOL_VERSION:
         raise DecodeError(f"protocol version {version}, this side speaks {PROTOCOL_VERSION}")
     if n_head > MAX_HEADER:
         raise DecodeError(f"header of {n_head} bytes (at most {MAX_HEADER})")
+    if 10 + n_head + 4 > len(data):
+        raise _truncated(data, 10, n_head + 4, "header and value count")
     try:
-        header = json.loads(bytes(r.take(n_head, "header")).decode())
+        header = json.loads(data[10:10 + n_head].decode())
     except (UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise DecodeError(f"header is not UTF-8 JSON: {exc}") from None
     if not isinstance(header, dict):
         raise DecodeError("header is not a JSON object")
-    (count,) = r.unpack("<I", "value count")
+    pos = 10 + n_head
+    (count,) = _U32.unpack_from(data, pos)
+    pos += 4
     values: dict[str, Any] = {}
     for i in range(count):
-        at = r.pos
-        (n_name,) = r.unpack("<H", f"name length of value {i}")
+        at = pos
+        if pos + 2 > len(data):
+            raise _truncated(data, pos, 2, f"name length of value {i}")
+        (n_name,) = _U16.unpack_from(data, pos)
+        if pos + 2 + n_name + 1 > len(data):
+            raise _truncated(data, pos + 2, n_name + 1, f"name and tag of value {i}")
         try:
-            name = bytes(r.take(n_name, f"name of value {i}")).decode()
+            name = data[pos + 2:pos + 2 + n_name].decode()
         except UnicodeDecodeError:
             raise DecodeError(f"value {i} at offset {at}: name is not UTF-8") from None
         if name in values:
             raise DecodeError(f"value '{name}' appears twice")
-        (tag,) = r.unpack("<B", f"tag of '{name}'")
+        pos += 2 + n_name
+        tag = data[pos]
+        pos += 1
         if tag == TAG_STRING:
-            (n,) = r.unpack("<I", f"length of string '{name}'")
+            if pos + 4 > len(data):
+                raise _truncated(data, pos, 4, f"length of string '{name}'")
+            (n,) = _U32.unpack_from(data, pos)
+            if pos + 4 + n > len(data):
+                raise _truncated(data, pos + 4, n, f"string '{name}'")
             try:
-                values[name] = bytes(r.take(n, f"string '{name}'")).decode()
+                values[name] = data[pos + 4:pos + 4 + n].decode()
             except UnicodeDecodeError:
                 raise DecodeError(f"string '{name}' is not UTF-8") from None
+            pos += 4 + n
         elif tag == TAG_ARRAY:
-            code, ndim = r.unpack("<BB", f"dtype and ndim of '{name}'")
+            if pos + 2 > len(data):
+                raise _truncated(data, pos, 2, f"dtype and ndim of '{name}'")
+            code, ndim = _U8x2.unpack_from(data, pos)
+            pos += 2
             if code not in DTYPES:
                 raise DecodeError(f"array '{name}': unknown dtype code {code}")
             if ndim > MAX_NDIM:
                 raise DecodeError(f"array '{name}': {ndim} dimensions (at most {MAX_NDIM})")
-            shape = r.unpack(f"<{ndim}Q", f"shape of '{name}'")
+            if pos + 8 * ndim > len(data):
+                raise _truncated(data, pos, 8 * ndim, f"shape of '{name}'")
+            shape = struct.unpack_from(f"<{ndim}Q", data, pos)
+            pos += 8 * ndim
             dt = DTYPES[code]
-            size = int(np.prod(shape, dtype=object)) if ndim else 1
-            raw = r.take(size * dt.itemsize, f"data of '{name}' {tuple(shape)} {dt.name}")
-            arr = np.frombuffer(raw, dtype=dt).reshape(shape)
-            values[name] = arr.astype(dt.newbyteorder("="), copy=False)
+            size = 1
+            for n in shape:
+                size *= n
+            nbytes = size * dt.itemsize
+            if pos + nbytes > len(data):
+                raise _truncated(data, pos, nbytes, f"data of '{name}' {tuple(shape)} {dt.name}")
+            arr = np.frombuffer(data, dtype=dt, count=size, offset=pos).reshape(shape)
+            values[name] = arr if _LITTLE else arr.astype(dt.newbyteorder("="))
+            pos += nbytes
         else:
             raise DecodeError(f"value '{name}' at offset {at}: unknown tag {tag}")
-    if r.pos != len(r.data):
-        raise DecodeError(f"{len(r.data) - r.pos} bytes after the last value")
+    if pos != len(data):
+        raise DecodeError(f"{len(data) - pos} bytes after the last value")
     return Message(header, values)

@@ -213,31 +213,31 @@ def spec_from_json(d: Any) -> tuple[PluginSpec, bool]:
 
 
 def check_values(values: Mapping[str, Any], declared: list[Signal], what: str) -> dict:
-    """Exactly the declared signals, each of its shape, as arrays of its dtype.
+    """Exactly the declared signals, each of its shape, finite, as arrays of its dtype.
 
     Raises
     ------
     ProtocolError
-        Naming a missing, unknown or wrongly shaped value.
+        Naming a missing, unknown, wrongly shaped or non-finite value.
     """
-    names = {s.name for s in declared}
-    missing = sorted(names - set(values))
-    unknown = sorted(set(values) - names)
-    if missing or unknown:
-        raise ProtocolError(f"{what}: missing {missing}, not declared {unknown}")
+    if len(values) != len(declared) or any(s.name not in values for s in declared):
+        names = {s.name for s in declared}
+        raise ProtocolError(f"{what}: missing {sorted(names - set(values))}, not declared "
+                            f"{sorted(set(values) - names)}")
     out = {}
     for s in declared:
         v = values[s.name]
         if isinstance(v, str):
             raise ProtocolError(f"{what}: '{s.name}' is a string, declared {s.dtype}")
-        if not s.shape_matches(np.shape(v)):
-            raise ProtocolError(f"{what}: '{s.name}' has shape {tuple(np.shape(v))}, "
-                                f"declared {s.shape}")
-        arr = np.asarray(v)
-        if arr.dtype.kind in "fc" and not np.all(np.isfinite(arr)):
-            raise ProtocolError(f"{what}: '{s.name}' is not finite")
         try:
-            out[s.name] = s.coerce(arr)
+            arr = np.asarray(v, dtype=s.dtype)
         except (ValueError, TypeError) as exc:
-            raise ProtocolError(f"{what}: {exc}") from None
+            raise ProtocolError(f"{what}: '{s.name}': {exc}") from None
+        if arr.shape != s.shape and not s.shape_matches(arr.shape):
+            raise ProtocolError(f"{what}: '{s.name}' has shape {arr.shape}, "
+                                f"declared {s.shape}")
+        if arr.dtype.kind in "fc" and not (math.isfinite(arr) if arr.ndim == 0 and
+                                           arr.dtype.kind == "f" else np.isfinite(arr).all()):
+            raise ProtocolError(f"{what}: '{s.name}' is not finite")
+        out[s.name] = arr
     return out
