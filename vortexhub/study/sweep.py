@@ -196,11 +196,13 @@ def sweep(study: str | Path | Study, *, out: str | Path | None = None,
 
     runnable = [c for c in todo if c.id not in refused]
     report.rows = write_all(folder, study, cases, record, reference)
-    made = None
+    own = False  # a client (and local cluster) made here is closed here
+    cluster = None
     if runnable:
         if client is None:
-            client, made, per_case, report.where = _connect(scheduler, scheduler_file,
-                                                            len(runnable), workers, threads)
+            own = True
+            client, cluster, per_case, report.where = _connect(scheduler, scheduler_file,
+                                                               len(runnable), workers, threads)
         else:
             per_case, report.where = threads, f"client {client.scheduler.address}"
     if on_start is not None:
@@ -213,9 +215,10 @@ def sweep(study: str | Path | Study, *, out: str | Path | None = None,
         if runnable:
             _run_all(client, runnable, study, scenario, folder, per_case, finish)
     finally:
-        if made is not None:
+        if own:
             client.close()
-            made.close()
+            if cluster is not None:
+                cluster.close()
     figures = [k for k in (report.rows[0] if report.rows else {})
                if k not in ("case_id", "repeat", *study.parameters) and not k.endswith(
                    ("_ref", "_err")) and k not in _BOOKKEEPING]
