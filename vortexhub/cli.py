@@ -361,6 +361,8 @@ def validate(
 app.command("fmu-info")(fmu_info)
 app.command("sweep")(__import__("vortexhub.study.cli", fromlist=["x"]).sweep_command)
 app.command("plot-maneuver")(__import__("vortexhub.maneuver_plot", fromlist=["x"]).plot_maneuver)
+app.command("serve")(__import__("vortexhub.serve_client", fromlist=["x"]).serve_command)
+app.add_typer(__import__("vortexhub.serve_client", fromlist=["x"]).client_app, name="client")
 
 
 if __name__ == "__main__":  # pragma: no cover
