@@ -1,0 +1,127 @@
+"""``vortexhub run ... live`` serves the run over the Foxglove WebSocket protocol (issue 17 item 2).
+
+Reference: the protocol as the foxglove-sdk server speaks it (JSON ``serverInfo`` and
+``advertise`` text frames, a client ``subscribe``, binary ``messageData`` frames: opcode 1,
+subscription id u32, log time u64 [ns], then the message), read by a bare RFC 6455 client
+written here (no SDK code on the client side): the client subscribes to ``/aero/CL`` of a
+5-step glider_freeflight run and receives CL messages stamped with simulation times, whose
+values equal the ones the run logged in ``run.mcap`` (bit for bit: the same JSON). The run is
+started as a process and stopped by its PID; every loop is bounded in time.
+"""
+
+import base64
+import json
+import os
+import signal
+import socket
+import struct
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+import vortexhub.replay
+
+pytest.importorskip("foxglove")
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+class Client:
+    """A minimal WebSocket client (RFC 6455) for the Foxglove protocol."""
+
+    def __init__(self, port: int, deadline: float, proc: subprocess.Popen):
+        while True:
+            try:
+                self.sock = socket.create_connection(("127.0.0.1", port), timeout=2)
+                break
+            except OSError:
+                if proc.poll() is not None:
+                    raise AssertionError(proc.stdout.read().decode()[-2000:]) from None
+                if time.monotonic() > deadline:
+                    raise
+                time.sleep(0.2)
+        key = base64.b64encode(os.urandom(16)).decode()
+        self.sock.sendall((f"GET / HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nUpgrade: websocket\r\n"
+                           f"Connection: Upgrade\r\nSec-WebSocket-Key: {key}\r\n"
+                           "Sec-WebSocket-Version: 13\r\n"
+                           "Sec-WebSocket-Protocol: foxglove.sdk.v1, foxglove.websocket.v1\r\n"
+                           "\r\n").encode())
+        head = b""
+        while b"\r\n\r\n" not in head:
+            head += self.sock.recv(1)
+        assert head.startswith(b"HTTP/1.1 101"), head
+        self.sock.settimeout(5)
+
+    def _read(self, n: int) -> bytes:
+        out = b""
+        while len(out) < n:
+            chunk = self.sock.recv(n - len(out))
+            if not chunk:
+                raise ConnectionError("closed")
+            out += chunk
+        return out
+
+    def frame(self) -> tuple[int, bytes]:
+        b0, b1 = self._read(2)
+        n = b1 & 0x7F
+        if n == 126:
+            n = struct.unpack(">H", self._read(2))[0]
+        elif n == 127:
+            n = struct.unpack(">Q", self._read(8))[0]
+        return b0 & 0x0F, self._read(n)
+
+    def send_json(self, obj) -> None:
+        data, mask = json.dumps(obj).encode(), os.urandom(4)
+        n = len(data)
+        head = bytes([0x81]) + (bytes([0x80 | n]) if n < 126
+                                else bytes([0x80 | 126]) + struct.pack(">H", n))
+        self.sock.sendall(head + mask + bytes(b ^ mask[i % 4] for i, b in enumerate(data)))
+
+
+def test_a_client_subscribes_to_cl_and_receives_it_live(tmp_path):
+    port = _free_port()
+    out = tmp_path / "run"
+    proc = subprocess.Popen(
+        [str(Path(sys.executable).with_name("vortexhub")), "run", "glider_freeflight",
+         "--out", str(out),
+         "--set", "run.steps=5", "--set", "plugins.live.use=live",
+         "--set", f"plugins.live.config.port={port}",
+         "--set", "plugins.live.config.wait_for_client=60"],
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True)
+    try:
+        deadline = time.monotonic() + 90
+        client = Client(port, deadline, proc)
+        channels: dict[int, str] = {}
+        got: list[tuple[int, dict]] = []
+        while time.monotonic() < deadline and len(got) < 6:
+            op, data = client.frame()
+            if op == 1:  # text: JSON control messages
+                msg = json.loads(data)
+                if msg.get("op") == "advertise":
+                    channels.update({c["id"]: c["topic"] for c in msg["channels"]})
+                    cl = [i for i, t in channels.items() if t == "/aero/CL"]
+                    if cl:
+                        client.send_json({"op": "subscribe",
+                                          "subscriptions": [{"id": 7, "channelId": cl[0]}]})
+            elif op == 2 and data[0] == 1:  # binary messageData
+                sub, t_ns = struct.unpack("<IQ", data[1:13])
+                assert sub == 7
+                got.append((t_ns, json.loads(data[13:])))
+            elif op == 8:  # close
+                break
+        assert proc.wait(timeout=max(1.0, deadline - time.monotonic())) == 0
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGTERM)
+            proc.wait(timeout=10)
+    assert len(got) == 6, proc.stdout.read().decode()[-2000:]
+    logged = vortexhub.replay.open(out / "run.mcap")["aero/CL"]
+    assert [t for t, _ in got] == list(logged.t_ns)
+    assert [m["value"] for _, m in got] == list(logged.values)
