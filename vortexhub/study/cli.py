@@ -107,6 +107,10 @@ def sweep_command(
         threads: Annotated[int | None, typer.Option(
             "--threads-per-case", min=1, help="Numba threads of each case (default: cores "
                                               "// workers).")] = None,
+        set_: Annotated[list[str] | None, typer.Option(
+            "--set", "-s", metavar="KEY=VALUE",
+            help="Add an override to every case (after the study's set), e.g. --set "
+                 "run.steps=2 (repeatable).")] = None,
         rerun: Annotated[bool, typer.Option(
             "--rerun", help="Run every case again, also those that finished.")] = False,
         list_cases: Annotated[bool, typer.Option(
@@ -125,7 +129,7 @@ def sweep_command(
         typer.echo("give --scheduler or --scheduler-file, not both", err=True)
         raise typer.Exit(EXIT_CONFIG)
     try:
-        loaded = load_study(study)
+        loaded = load_study(study, set_ or [])
     except ConfigError as exc:
         _problems(exc)
         raise typer.Exit(EXIT_CONFIG) from None

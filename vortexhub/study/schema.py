@@ -28,6 +28,7 @@ A parameter has exactly one of ``values`` (a list), ``range`` (``{start, stop, s
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, Literal
 
@@ -269,8 +270,11 @@ def resolve_scenario(study: Study) -> str | ConfigProblem:
     return ref
 
 
-def load_study(ref: str | Path) -> Study:
+def load_study(ref: str | Path, overrides: Sequence[str] = ()) -> Study:
     """Read and check a study file (or a packaged study's name).
+
+    ``overrides`` (``KEY=VALUE``) are appended to the study's ``set`` (``vortexhub sweep
+    --set``).
 
     Raises
     ------
@@ -288,6 +292,10 @@ def load_study(ref: str | Path) -> Study:
     if "path" in data:
         raise ConfigError([ConfigProblem(file, "path", "unknown key")])
     try:
+        extra = list(overrides)
+        if extra:
+            given = data.get("set", [])
+            data = {**data, "set": [*(given if isinstance(given, list) else [given]), *extra]}
         study = Study.model_validate({**data, "path": path.resolve()})
     except ValidationError as exc:
         raise ConfigError(problems_from_validation_error(exc, file, (), Study, None, data)
