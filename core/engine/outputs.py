@@ -53,7 +53,8 @@ def wind_axes(state: VehicleState, u_inf_N: np.ndarray, rho: float,
     lift = np.array([np.sin(alpha), 0.0, -np.cos(alpha)])
     side = np.cross(lift, drag)
     side /= max(np.linalg.norm(side), 1e-300)
-    v_ref = reference_speed if reference_speed is not None else speed
+    # at rest (hover) the coefficients have no dynamic pressure: 0, not F / 1e-60
+    v_ref = reference_speed if reference_speed is not None else (speed if speed > 1e-9 else 0.0)
     return WindAxes(lift, drag, side, 0.5 * rho * v_ref * v_ref, alpha, beta)
 
 

@@ -146,8 +146,8 @@ class MultirotorMonitor(Observer):
         inputs = [shared(name) for name in STATE]
         inputs += [Signal(f"aero/{r}/{q}", unit, (), start=0.0)
                    for r in c.rotors for q, unit in ROTOR_QUANTITIES.items()]
-        inputs += [Signal(w.setpoint, "m", (), start=0.0)
-                   for w in dict.fromkeys(s for s in c.steps.values())]
+        inputs += [Signal(name, "m", (), start=0.0)
+                   for name in dict.fromkeys(s.setpoint for s in c.steps.values())]
         requires = [] if c.mass is not None else [MASS]
         return PluginSpec(inputs=list({s.name: s for s in inputs}.values()), role=Role.OBSERVER,
                           requires=requires, doc=self.doc_line())
@@ -215,6 +215,8 @@ class MultirotorMonitor(Observer):
         t = np.asarray(self._t)
         for name, s in c.steps.items():
             m = self._mask(s.t_step - 1e-3, s.t_end)
+            if np.count_nonzero(t[m] >= s.t_step) < 2:  # the run ended before the step
+                continue
             y, r = s.sign * pos[m, s.axis], s.sign * self.series(s.setpoint)[m]
             try:
                 fig = step_response(t[m], r, y, t_step=s.t_step)
