@@ -297,9 +297,31 @@ def test_altitude_integral_takes_up_a_wrong_mass_and_thrust_limits(quad, version
     assert thrust[0] == 2.0
 
 
-def _outer(r, x_sp, y_sp, yaw):
+@pytest.mark.parametrize("version", VERSIONS)
+def test_altitude_integral_runs_only_inside_its_band(quad, version):
+    # Integral separation: with the vehicle held still, the thrust changes from step to step by
+    # m ki_z e_z h while |e_z| <= z_int_zone, and not at all outside the band. The down
+    # velocity feed-forward enters the damping term: a_z gains kd_z vz_ff.
+    m, ki, h = 1.2, 2.0, 0.01
+    for e_z, grows in ((0.2, True), (0.5, False)):
+        with FMU(quad["quad_position", version], "pos") as fmu:
+            _start(fmu, {"mass": m, "ki_z": ki, "z_int_zone": 0.3})
+            fmu.set_real(["z_sp"], [e_z])
+            thrust = []
+            for k in range(3):
+                thrust.append(fmu.get_real(["thrust"])[0])
+                fmu.do_step(k * h, h)
+            fmu.set_real(["vz_ff"], [0.5])
+            with_ff = fmu.get_real(["thrust"])[0]
+            fmu.terminate()
+        step = -m * ki * e_z * h if grows else 0.0
+        np.testing.assert_allclose(np.diff(thrust), step, rtol=1e-9, atol=1e-12)
+        assert with_ff == pytest.approx(thrust[-1] + step - m * 2.8 * 0.5, rel=1e-12)
+
+
+def _outer(r, x_sp, y_sp, yaw, v_ff):
     """The documented horizontal law at rest at the origin, z on its set point (reference)."""
-    v = r["kp_xy"] * np.array([x_sp, y_sp])
+    v = r["kp_xy"] * np.array([x_sp, y_sp]) + v_ff
     v *= min(1.0, r["v_xy_max"] / np.hypot(*v))
     a_n, a_e = r["kp_vxy"] * v
     a_f = math.cos(yaw) * a_n + math.sin(yaw) * a_e
@@ -313,23 +335,24 @@ def _outer(r, x_sp, y_sp, yaw):
 
 
 @pytest.mark.parametrize("version", VERSIONS)
-@pytest.mark.parametrize(("x_sp", "y_sp", "yaw", "signs"), [
-    (0.5, 0.0, 0.0, (0, -1)),              # north ahead: nose down
-    (0.0, 0.5, 0.0, (1, 0)),               # east to the right: roll right
-    (0.5, 0.0, math.pi / 2, (-1, 0)),      # facing east, north is to the left: roll left
-    (-8.0, 6.0, 0.3, None),                # far: velocity and tilt limits
+@pytest.mark.parametrize(("x_sp", "y_sp", "yaw", "v_ff", "signs"), [
+    (0.5, 0.0, 0.0, (0.0, 0.0), (0, -1)),            # north ahead: nose down
+    (0.0, 0.5, 0.0, (0.0, 0.0), (1, 0)),             # east to the right: roll right
+    (0.5, 0.0, math.pi / 2, (0.0, 0.0), (-1, 0)),    # facing east, north to the left: roll left
+    (0.0, 0.0, 0.0, (0.0, -0.4), (-1, 0)),           # feed-forward west: roll left
+    (-8.0, 6.0, 0.3, (0.0, 0.0), None),              # far: velocity and tilt limits
 ])
 def test_horizontal_set_point_gives_the_documented_attitude(quad, version, x_sp, y_sp, yaw,
-                                                             signs):
+                                                             v_ff, signs):
     # Reference: the law of docs/fmu.md evaluated here (1e-12); the tilt limit holds exactly.
     r = {"mass": 1.2, "kp_xy": 1.0, "v_xy_max": 3.0, "kp_vxy": 2.0, "tilt_max": 0.4}
     with FMU(quad["quad_position", version], "pos") as fmu:
         _start(fmu, {k: v for k, v in r.items()})
-        fmu.set_real(["x_sp", "y_sp", "yaw_sp"], [x_sp, y_sp, yaw])
+        fmu.set_real(["x_sp", "y_sp", "yaw_sp", "vx_ff", "vy_ff"], [x_sp, y_sp, yaw, *v_ff])
         roll, pitch, yaw_cmd, thrust, vx_sp, vy_sp = fmu.get_real(
             ["roll_cmd", "pitch_cmd", "yaw_cmd", "thrust", "vx_sp", "vy_sp"])
         fmu.terminate()
-    e_roll, e_pitch, e_thrust, v = _outer(r, x_sp, y_sp, yaw)
+    e_roll, e_pitch, e_thrust, v = _outer(r, x_sp, y_sp, yaw, np.array(v_ff))
     np.testing.assert_allclose([roll, pitch, thrust, vx_sp, vy_sp],
                                [e_roll, e_pitch, e_thrust, *v], rtol=1e-12, atol=1e-15)
     assert yaw_cmd == yaw
@@ -459,3 +482,65 @@ def test_the_quadrotor_vehicle_matches_the_mixer_convention():
         np.testing.assert_array_equal(rotor["axis_B"], [0.0, 0.0, -1.0])
         sense = 1 if rotor["sense"] == "CW" else -1
         np.testing.assert_array_equal(sense * np.array(rotor["axis_B"]), [0.0, 0.0, -d])
+
+
+def _fly(quad, plant_mass, h=0.01, t_end=12.0, substeps=5):
+    """The four FMUs (FMI 2, defaults) around a rigid quadrotor: k_T rpm^2 thrust, k_Q rpm^2
+    reaction, the inertia of quadrotor.yaml, no aerodynamics. Climb 1 m at 1 s, 2 m east at
+    5 s. Returns rows (t, position_N, rpm_1..4)."""
+    k_t, tau_m, inertia = 8.13e-8, 0.05, np.diag([0.0114, 0.0114, 0.0208])
+    a = _allocation()
+    fmus = {n: FMU(quad[n, 2], n) for n in NAMES}
+    for n, f in fmus.items():
+        _start(f, {"rpm_start": math.sqrt(plant_mass * G / 4 / k_t)} if n == "motor_lag" else None)
+    pos, att, mix, lag = (fmus[n] for n in NAMES)
+    p, v, c_nb, w = np.zeros(3), np.zeros(3), np.eye(3), np.zeros(3)
+    rows = []
+    for k in range(round(t_end / h)):
+        t = k * h
+        euler = (math.atan2(c_nb[2, 1], c_nb[2, 2]), -math.asin(c_nb[2, 0]),
+                 math.atan2(c_nb[1, 0], c_nb[0, 0]))
+        pos.set_real(["y_sp", "z_sp", "x", "y", "z", "vx", "vy", "vz"],
+                     [2.0 if t >= 5.0 else 0.0, -1.0 if t >= 1.0 else 0.0, *p, *v])
+        thrust, *sp = pos.get_real(["thrust", "roll_cmd", "pitch_cmd", "yaw_cmd"])
+        att.set_real(["roll_sp", "pitch_sp", "yaw_sp", "roll", "pitch", "yaw", "p", "q", "r"],
+                     [*sp, *euler, *w])
+        mix.set_real(["thrust", "tau_x", "tau_y", "tau_z"],
+                     [thrust, *att.get_real(["tau_x", "tau_y", "tau_z"])])
+        cmd = np.array(mix.get_real([f"rpm_{i}" for i in range(1, 5)]))
+        rpm0 = np.array(lag.get_real([f"rpm_{i}" for i in range(1, 5)]))
+        lag.set_real([f"rpm_cmd_{i}" for i in range(1, 5)], list(cmd))
+        dt = h / substeps
+        for s in range(substeps):   # the motors' exact lag inside the step, midpoint rpm
+            rpm = cmd + (rpm0 - cmd) * math.exp(-(s + 0.5) * dt / tau_m)
+            u = a @ (k_t * rpm**2)   # thrust and body torques (the mixer's own model)
+            acc = c_nb @ np.array([0.0, 0.0, -u[0]]) / plant_mass + np.array([0.0, 0.0, G])
+            w_dot = np.linalg.solve(inertia, u[1:] - np.cross(w, inertia @ w))
+            p, v, w = p + v * dt + 0.5 * acc * dt * dt, v + acc * dt, w + w_dot * dt
+            angle = np.linalg.norm(w) * dt + 1e-300   # exact rotation over dt (Rodrigues)
+            kx = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]]) * dt / angle
+            c_nb = c_nb @ (np.eye(3) + math.sin(angle) * kx + (1 - math.cos(angle)) * kx @ kx)
+        for f in fmus.values():
+            f.do_step(t, h)
+        rows.append([t + h, *p, *rpm])
+    for f in fmus.values():
+        f.terminate()
+        f.free()
+    return np.array(rows)
+
+
+@pytest.mark.parametrize("plant_mass", [1.2, 1.26])
+def test_the_cascade_flies_a_rigid_quadrotor_through_its_steps(quad, plant_mass):
+    # The figures of docs/fmu.md (defaults; measured: 7.2 % climb overshoot, |z + 1| 0.7 cm at
+    # 5 s, y 1.979 m at 8 s, 2.1 cm altitude excursion during the lateral step, end errors
+    # 1e-4 m). Bounds: those with a margin; a plant 5 % heavier than the controller's mass
+    # still ends on the set points (the integral).
+    rows = _fly(quad, plant_mass)
+    t, x, y, z, rpm = rows[:, 0], rows[:, 1], rows[:, 2], rows[:, 3], rows[:, 4:]
+    late = t >= 5.0
+    assert abs(z[-1] + 1.0) < 1e-3 and abs(y[-1] - 2.0) < 1e-3 and np.max(np.abs(x)) < 1e-9
+    assert 0.0 < rpm.min() and rpm.max() < 9000.0                # no rotor saturated
+    assert y[late].max() < 2.01 and abs(y[np.searchsorted(t, 8.0)] - 2.0) < 0.03
+    if plant_mass == 1.2:
+        assert -z[t < 5.0].min() < 1.1 and abs(z[np.searchsorted(t, 5.0)] + 1.0) < 0.01
+        assert np.max(np.abs(z[late] + 1.0)) < 0.025

@@ -3,9 +3,9 @@
  * integrator states, which doStep advances (forward Euler, e_k h) over [t_k, t_k+1].
  *
  * Altitude (z down): e_z = z_sp - z
- *   a_z   = kp_z e_z + clamp(ki_z I_z, +-a_int_max) - kd_z vz        (down acceleration [m/s2])
+ *   a_z   = kp_z e_z + clamp(ki_z I_z, +-a_int_max) + kd_z (vz_ff - vz)  (down accel. [m/s2])
  *   d     = g - a_z                                                   (thrust / m, vertical part)
- * Horizontal cascade: v_sp = kp_xy (p_sp - p), |v_sp| <= v_xy_max
+ * Horizontal cascade: v_sp = kp_xy (p_sp - p) + v_ff, |v_sp| <= v_xy_max
  *   a_h   = kp_vxy (v_sp - v) + clamp(ki_vxy I_v, +-a_int_max) - kd_vxy dv/dt
  *   (dv/dt the backward difference of the measured velocity over the last step, 0 at first)
  * Heading frame (rotated by yaw_sp): a_f = cos(psi) a_N + sin(psi) a_E,
@@ -14,8 +14,9 @@
  * Attitude (3-2-1 Euler, thrust along -z_B): pitch = atan2(-a_f, d_c),
  *   roll = atan2(a_r cos(pitch), d_c): the thrust vector m (a_f, a_r, -d_c) in the heading frame.
  * Thrust: T = clamp(m d / (cos roll cos pitch), thrust_min, thrust_max).
- * Anti-windup: I_z holds while T is limited in the direction e_z pushes; I_v holds while the
- * tilt is limited; every integral term is clamped to +-a_int_max.
+ * Anti-windup: I_z integrates only while |e_z| <= z_int_zone and holds while T is limited in
+ * the direction e_z pushes; I_v integrates only while |p_sp - p| <= xy_int_zone and holds while
+ * the tilt is limited; every integral term is clamped to +-a_int_max.
  */
 #include <math.h>
 #include <stdio.h>
@@ -27,12 +28,13 @@ enum { TIME = 0, X_SP = 1, Y_SP = 2, Z_SP = 3, X = 4, Y = 5, Z = 6, VX = 7, VY =
        YAW_SP = 10, THRUST = 11, ROLL_CMD = 12, PITCH_CMD = 13, YAW_CMD = 14, VX_SP = 15,
        VY_SP = 16, MASS = 17, G = 18, KP_Z = 19, KI_Z = 20, KD_Z = 21, KP_XY = 22,
        V_XY_MAX = 23, KP_VXY = 24, KI_VXY = 25, KD_VXY = 26, TILT_MAX = 27, THRUST_MIN = 28,
-       THRUST_MAX = 29, A_INT_MAX = 30,
+       THRUST_MAX = 29, A_INT_MAX = 30, VX_FF = 31, VY_FF = 32, VZ_FF = 33, Z_INT_ZONE = 34,
+       XY_INT_ZONE = 35,
        /* internal states */
-       I_Z = 31, I_N = 32, I_E = 33, VX_PREV = 34, VY_PREV = 35, H_PREV = 36 };
+       I_Z = 36, I_N = 37, I_E = 38, VX_PREV = 39, VY_PREV = 40, H_PREV = 41 };
 enum { N_STEPS = 0, HAS_PREV = 1 };
 
-const int MODEL_NR = 37, MODEL_NI = 2, MODEL_NB = 0;
+const int MODEL_NR = 42, MODEL_NI = 2, MODEL_NB = 0;
 
 void model_defaults(ModelData *m) {
     memset(m, 0, sizeof(*m));
@@ -44,13 +46,15 @@ void model_defaults(ModelData *m) {
     r[KD_Z] = 2.8;
     r[KP_XY] = 1.0;
     r[V_XY_MAX] = 3.0;
-    r[KP_VXY] = 2.0;
-    r[KI_VXY] = 0.5;
+    r[KP_VXY] = 3.0;
+    r[KI_VXY] = 0.0;
     r[KD_VXY] = 0.0;
     r[TILT_MAX] = 0.5235987755982988;
     r[THRUST_MIN] = 1.0;
     r[THRUST_MAX] = 25.0;
     r[A_INT_MAX] = 3.0;
+    r[Z_INT_ZONE] = 0.3;
+    r[XY_INT_ZONE] = 0.3;
 }
 
 static double clamp(double u, double lo, double hi) { return u < lo ? lo : (u > hi ? hi : u); }
@@ -78,12 +82,17 @@ static int check_parameters(const double *r, char *msg, size_t n) {
                  r[V_XY_MAX], r[A_INT_MAX]);
         return MODEL_ERROR;
     }
+    if (!(r[Z_INT_ZONE] >= 0.0) || !(r[XY_INT_ZONE] >= 0.0)) {
+        snprintf(msg, n, "z_int_zone and xy_int_zone must be >= 0 m (got %.9g, %.9g)",
+                 r[Z_INT_ZONE], r[XY_INT_ZONE]);
+        return MODEL_ERROR;
+    }
     return MODEL_OK;
 }
 
 /* What the control law needs beyond its outputs: the errors and the saturation flags. */
 typedef struct {
-    double e_z, e_vn, e_ve;
+    double e_z, e_vn, e_ve;   /* down position error [m], velocity errors [m/s] */
     double thrust_raw;
     int tilt_limited;
 } Law;
@@ -94,10 +103,12 @@ static Law control(ModelData *m) {
     double lim = r[A_INT_MAX];
     /* altitude */
     w.e_z = r[Z_SP] - r[Z];
-    double a_z = r[KP_Z] * w.e_z + clamp(r[KI_Z] * r[I_Z], -lim, lim) - r[KD_Z] * r[VZ];
+    double a_z = r[KP_Z] * w.e_z + clamp(r[KI_Z] * r[I_Z], -lim, lim)
+                 + r[KD_Z] * (r[VZ_FF] - r[VZ]);
     double d = r[G] - a_z;
     /* horizontal position -> velocity set point */
-    double vn_sp = r[KP_XY] * (r[X_SP] - r[X]), ve_sp = r[KP_XY] * (r[Y_SP] - r[Y]);
+    double vn_sp = r[KP_XY] * (r[X_SP] - r[X]) + r[VX_FF];
+    double ve_sp = r[KP_XY] * (r[Y_SP] - r[Y]) + r[VY_FF];
     double v_sp = hypot(vn_sp, ve_sp);
     if (v_sp > r[V_XY_MAX]) {
         vn_sp *= r[V_XY_MAX] / v_sp;
@@ -162,8 +173,9 @@ int model_step(ModelData *m, double t, double h, char *msg, size_t n) {
     /* down error > 0 asks for less thrust: hold I_z while the thrust is limited that way */
     int z_held = (w.thrust_raw < r[THRUST_MIN] && w.e_z > 0.0) ||
                  (w.thrust_raw > r[THRUST_MAX] && w.e_z < 0.0);
-    if (!z_held) r[I_Z] = integrate(r[I_Z], w.e_z, h, r[KI_Z], r[A_INT_MAX]);
-    if (!w.tilt_limited) {
+    if (!z_held && fabs(w.e_z) <= r[Z_INT_ZONE])
+        r[I_Z] = integrate(r[I_Z], w.e_z, h, r[KI_Z], r[A_INT_MAX]);
+    if (!w.tilt_limited && hypot(r[X_SP] - r[X], r[Y_SP] - r[Y]) <= r[XY_INT_ZONE]) {
         r[I_N] = integrate(r[I_N], w.e_vn, h, r[KI_VXY], r[A_INT_MAX]);
         r[I_E] = integrate(r[I_E], w.e_ve, h, r[KI_VXY], r[A_INT_MAX]);
     }

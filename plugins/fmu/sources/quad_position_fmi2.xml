@@ -49,24 +49,29 @@
     <!-- 21 --><ScalarVariable name="kd_z" valueReference="21" causality="parameter" variability="tunable" initial="exact" description="altitude damping on the down velocity"><Real unit="1/s" start="2.8"/></ScalarVariable>
     <!-- 22 --><ScalarVariable name="kp_xy" valueReference="22" causality="parameter" variability="tunable" initial="exact" description="horizontal position gain: velocity set point per metre"><Real unit="1/s" start="1.0"/></ScalarVariable>
     <!-- 23 --><ScalarVariable name="v_xy_max" valueReference="23" causality="parameter" variability="tunable" initial="exact" description="limit of the horizontal velocity set point"><Real unit="m/s" start="3.0"/></ScalarVariable>
-    <!-- 24 --><ScalarVariable name="kp_vxy" valueReference="24" causality="parameter" variability="tunable" initial="exact" description="horizontal velocity gain: acceleration per m/s"><Real unit="1/s" start="2.0"/></ScalarVariable>
-    <!-- 25 --><ScalarVariable name="ki_vxy" valueReference="25" causality="parameter" variability="tunable" initial="exact" description="horizontal velocity integral gain"><Real unit="1/s2" start="0.5"/></ScalarVariable>
+    <!-- 24 --><ScalarVariable name="kp_vxy" valueReference="24" causality="parameter" variability="tunable" initial="exact" description="horizontal velocity gain: acceleration per m/s"><Real unit="1/s" start="3.0"/></ScalarVariable>
+    <!-- 25 --><ScalarVariable name="ki_vxy" valueReference="25" causality="parameter" variability="tunable" initial="exact" description="horizontal velocity integral gain"><Real unit="1/s2" start="0.0"/></ScalarVariable>
     <!-- 26 --><ScalarVariable name="kd_vxy" valueReference="26" causality="parameter" variability="tunable" initial="exact" description="horizontal velocity derivative gain (on the measured velocity, backward difference over the last step)"><Real start="0.0"/></ScalarVariable>
     <!-- 27 --><ScalarVariable name="tilt_max" valueReference="27" causality="parameter" variability="tunable" initial="exact" description="limit of the thrust tilt from the vertical (the horizontal acceleration is scaled down to meet it)"><Real unit="rad" start="0.5235987755982988"/></ScalarVariable>
     <!-- 28 --><ScalarVariable name="thrust_min" valueReference="28" causality="parameter" variability="tunable" initial="exact" description="lower thrust limit"><Real unit="N" start="1.0"/></ScalarVariable>
     <!-- 29 --><ScalarVariable name="thrust_max" valueReference="29" causality="parameter" variability="tunable" initial="exact" description="upper thrust limit"><Real unit="N" start="25.0"/></ScalarVariable>
     <!-- 30 --><ScalarVariable name="a_int_max" valueReference="30" causality="parameter" variability="tunable" initial="exact" description="limit of each integral term (acceleration)"><Real unit="m/s2" start="3.0"/></ScalarVariable>
-    <!-- 31 --><ScalarVariable name="n_steps" valueReference="100" causality="output" variability="discrete" initial="calculated" description="number of completed steps"><Integer/></ScalarVariable>
+    <!-- 31 --><ScalarVariable name="vx_ff" valueReference="31" causality="input" variability="continuous" description="velocity feed-forward, north (added to the velocity set point)"><Real unit="m/s" start="0"/></ScalarVariable>
+    <!-- 32 --><ScalarVariable name="vy_ff" valueReference="32" causality="input" variability="continuous" description="velocity feed-forward, east"><Real unit="m/s" start="0"/></ScalarVariable>
+    <!-- 33 --><ScalarVariable name="vz_ff" valueReference="33" causality="input" variability="continuous" description="velocity feed-forward, down (the altitude damping acts on vz_ff - vz)"><Real unit="m/s" start="0"/></ScalarVariable>
+    <!-- 34 --><ScalarVariable name="z_int_zone" valueReference="34" causality="parameter" variability="tunable" initial="exact" description="the altitude integral runs only while |z_sp - z| is within this band (integral separation)"><Real unit="m" start="0.3"/></ScalarVariable>
+    <!-- 35 --><ScalarVariable name="xy_int_zone" valueReference="35" causality="parameter" variability="tunable" initial="exact" description="the velocity integrals run only while the horizontal position error is within this band"><Real unit="m" start="0.3"/></ScalarVariable>
+    <!-- 36 --><ScalarVariable name="n_steps" valueReference="100" causality="output" variability="discrete" initial="calculated" description="number of completed steps"><Integer/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="11" dependencies="1 2 3 4 5 6 7 8 9 10"/>
-      <Unknown index="12" dependencies="1 2 3 4 5 6 7 8 9 10"/>
-      <Unknown index="13" dependencies="1 2 3 4 5 6 7 8 9 10"/>
+      <Unknown index="11" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 33"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 33"/>
+      <Unknown index="13" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 33"/>
       <Unknown index="14" dependencies="10"/>
-      <Unknown index="15" dependencies="1 2 4 5"/>
-      <Unknown index="16" dependencies="1 2 4 5"/>
-      <Unknown index="31" dependencies=""/>
+      <Unknown index="15" dependencies="1 2 4 5 31 32"/>
+      <Unknown index="16" dependencies="1 2 4 5 31 32"/>
+      <Unknown index="36" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="11"/>
@@ -75,7 +80,7 @@
       <Unknown index="14"/>
       <Unknown index="15"/>
       <Unknown index="16"/>
-      <Unknown index="31" dependencies=""/>
+      <Unknown index="36" dependencies=""/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -49,22 +49,27 @@
     <Float64 name="kd_z" valueReference="21" causality="parameter" variability="tunable" start="2.8" unit="1/s" description="altitude damping on the down velocity"/>
     <Float64 name="kp_xy" valueReference="22" causality="parameter" variability="tunable" start="1.0" unit="1/s" description="horizontal position gain: velocity set point per metre"/>
     <Float64 name="v_xy_max" valueReference="23" causality="parameter" variability="tunable" start="3.0" unit="m/s" description="limit of the horizontal velocity set point"/>
-    <Float64 name="kp_vxy" valueReference="24" causality="parameter" variability="tunable" start="2.0" unit="1/s" description="horizontal velocity gain: acceleration per m/s"/>
-    <Float64 name="ki_vxy" valueReference="25" causality="parameter" variability="tunable" start="0.5" unit="1/s2" description="horizontal velocity integral gain"/>
+    <Float64 name="kp_vxy" valueReference="24" causality="parameter" variability="tunable" start="3.0" unit="1/s" description="horizontal velocity gain: acceleration per m/s"/>
+    <Float64 name="ki_vxy" valueReference="25" causality="parameter" variability="tunable" start="0.0" unit="1/s2" description="horizontal velocity integral gain"/>
     <Float64 name="kd_vxy" valueReference="26" causality="parameter" variability="tunable" start="0.0" description="horizontal velocity derivative gain (on the measured velocity, backward difference over the last step)"/>
     <Float64 name="tilt_max" valueReference="27" causality="parameter" variability="tunable" start="0.5235987755982988" unit="rad" description="limit of the thrust tilt from the vertical (the horizontal acceleration is scaled down to meet it)"/>
     <Float64 name="thrust_min" valueReference="28" causality="parameter" variability="tunable" start="1.0" unit="N" description="lower thrust limit"/>
     <Float64 name="thrust_max" valueReference="29" causality="parameter" variability="tunable" start="25.0" unit="N" description="upper thrust limit"/>
     <Float64 name="a_int_max" valueReference="30" causality="parameter" variability="tunable" start="3.0" unit="m/s2" description="limit of each integral term (acceleration)"/>
+    <Float64 name="vx_ff" valueReference="31" causality="input" variability="continuous" start="0" unit="m/s" description="velocity feed-forward, north (added to the velocity set point)"/>
+    <Float64 name="vy_ff" valueReference="32" causality="input" variability="continuous" start="0" unit="m/s" description="velocity feed-forward, east"/>
+    <Float64 name="vz_ff" valueReference="33" causality="input" variability="continuous" start="0" unit="m/s" description="velocity feed-forward, down (the altitude damping acts on vz_ff - vz)"/>
+    <Float64 name="z_int_zone" valueReference="34" causality="parameter" variability="tunable" start="0.3" unit="m" description="the altitude integral runs only while |z_sp - z| is within this band (integral separation)"/>
+    <Float64 name="xy_int_zone" valueReference="35" causality="parameter" variability="tunable" start="0.3" unit="m" description="the velocity integrals run only while the horizontal position error is within this band"/>
     <Int32 name="n_steps" valueReference="100" causality="output" variability="discrete" initial="calculated" description="number of completed steps"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="11" dependencies="1 2 3 4 5 6 7 8 9 10"/>
-    <Output valueReference="12" dependencies="1 2 3 4 5 6 7 8 9 10"/>
-    <Output valueReference="13" dependencies="1 2 3 4 5 6 7 8 9 10"/>
+    <Output valueReference="11" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 33"/>
+    <Output valueReference="12" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 33"/>
+    <Output valueReference="13" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 33"/>
     <Output valueReference="14" dependencies="10"/>
-    <Output valueReference="15" dependencies="1 2 4 5"/>
-    <Output valueReference="16" dependencies="1 2 4 5"/>
+    <Output valueReference="15" dependencies="1 2 4 5 31 32"/>
+    <Output valueReference="16" dependencies="1 2 4 5 31 32"/>
     <Output valueReference="100" dependencies=""/>
     <InitialUnknown valueReference="11"/>
     <InitialUnknown valueReference="12"/>
