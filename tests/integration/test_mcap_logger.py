@@ -219,3 +219,33 @@ def test_the_file_passes_the_mcap_packages_reader_with_crcs(tmp_path, compressio
     with open(path, "rb") as fh:  # linear pass: every record, data-section CRC checked
         records = list(StreamReader(fh, validate_crcs=True).records)
     assert sum(isinstance(r, Message) for r in records) == n
+
+
+def test_every_dtype_and_shape_validates_and_passes_the_viewer_rules(tmp_path):
+    """Floats, float32, int64, bool, named vectors, matrices, variable shapes, NaN/inf, the
+    particle cloud and the vehicle-frame lifting lines: every message of every channel
+    validates against its embedded schema (jsonschema), every schema passes the open-source
+    viewers' parser rules (``test_mcap_viewer_schemas.viewer_schema_errors``)."""
+    import jsonschema
+    from test_mcap_viewer_schemas import viewer_schema_errors
+
+    class WithNonFinite(Source):
+        def get_outputs(self):
+            out = super().get_outputs()
+            if self.k == 3:
+                out["src/f_B"] = np.array([np.nan, np.inf, 1.0])
+                out["src/s"] = -np.inf
+            return out
+
+    _, path = _run(tmp_path, [WithNonFinite("src")], steps=8)
+    with open(path, "rb") as fh:
+        reader = make_reader(fh)
+        seen = set()
+        for schema, channel, message in reader.iter_messages():
+            body = json.loads(schema.data)
+            assert viewer_schema_errors(body) == [], channel.topic
+            errors = [e.message for e in jsonschema.Draft202012Validator(body).iter_errors(
+                json.loads(message.data))]
+            assert not errors, (channel.topic, errors[:3])
+            seen.add(schema.name)
+    assert {"vortexhub.value.boolean", "vortexhub.value.integer"} <= seen
