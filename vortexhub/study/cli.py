@@ -44,6 +44,9 @@ class SweepProgress:
         """Called by :func:`~vortexhub.study.sweep.sweep` before the first task."""
         if done:
             self.console.print(f"{done} case{'s' if done != 1 else ''} finished before: skipped")
+        if not todo:
+            self.console.print("nothing to run (--rerun runs every case again)")
+            return
         if where:
             self.console.print(f"running {todo} case{'s' if todo != 1 else ''} on {where}",
                                highlight=False)
@@ -52,6 +55,8 @@ class SweepProgress:
 
     def case(self, case, outcome: dict) -> None:
         """Called as each case ends."""
+        if self.task is None:
+            return
         if outcome["status"] == "ok":
             self.ok += 1
         else:
@@ -73,7 +78,7 @@ def _print_table(console: Console, report) -> None:
         return
     study = report.study
     skip = {"run_status", "error", "threads", "host", "run_dir", "case_key", "run_wall_s"}
-    cols = [k for k in rows[0] if k not in skip]
+    cols = [k for k in rows[0] if k not in skip and not k.endswith("_ref")]
     table = Table(title=f"{study.folder_name}: {len(rows)} cases", header_style="bold")
     for c in cols:
         table.add_column(c, justify="left" if c in ("case_id", "status") else "right")
@@ -82,7 +87,8 @@ def _print_table(console: Console, report) -> None:
         for c in cols:
             v = r.get(c)
             if isinstance(v, float):
-                cells.append(f"{100 * v:+.1f} %" if c.endswith("_err") else f"{v:.5g}")
+                cells.append(f"{100 * v:+.1f} %" if c.endswith("_err") else
+                             f"{v:.0f}" if c == "wall_s" else f"{v:.5g}")
             else:
                 cells.append("" if v is None else str(v))
         table.add_row(*(escape(x) for x in cells))

@@ -2,7 +2,8 @@
 
 ``plots/<figure>_vs_<parameter>.png`` in the study folder. With one parameter the cases are
 joined by a line in the parameter's order; with more, the cases that share the other
-parameters' values are joined (one line each, up to :data:`MAX_LINES`, else points only). Where
+parameters' values are joined (one line each, up to :data:`MAX_LINES`, else points only; a
+Latin hypercube's points are never joined). Where
 the study names reference data for that parameter and figure, the reference is drawn as black
 squares with its label. Only the cases with status ``ok`` are drawn.
 """
@@ -92,7 +93,7 @@ def plot_study(folder: Path, study: Study, rows: Sequence[dict[str, Any]],
                     label = tuple((q, r.get(q)) for q in others)
                     groups.setdefault(label, []).append((float(r[p]), float(r[fig_name])))
             fig, ax = plt.subplots(figsize=(6.0, 4.2), dpi=110)
-            lines = len(groups) <= MAX_LINES
+            lines = len(groups) <= MAX_LINES and study.design != "lhs"
             for label, pts in groups.items():
                 pts.sort()
                 text = ", ".join(f"{q} = {v}" for q, v in label) or "vortexhub"
