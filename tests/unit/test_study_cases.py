@@ -159,3 +159,44 @@ def test_packaged_studies_are_found_from_anywhere(tmp_path, monkeypatch):
     assert [c.params["J"] for c in expand(apc)] == [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]
     with pytest.raises(ConfigError, match="no such file or packaged study"):
         find_study("studies/weber_alhpa.yaml")
+
+
+def test_numba_threads_rule():
+    """workers x threads per case <= cores, one case per worker (docs/studies.md)."""
+    from vortexhub.study.execute import local_plan
+
+    assert local_plan(5, cores=2) == (2, 1)
+    assert local_plan(5, cores=16) == (5, 3)
+    assert local_plan(1, cores=8) == (1, 8)
+    assert local_plan(40, cores=16) == (16, 1)
+    assert local_plan(40, cores=16, threads=4) == (4, 4)
+    assert local_plan(40, cores=16, workers=2) == (2, 8)
+
+
+def test_table_rows_reference_errors_pending_and_stale(tmp_path):
+    """Rows in the study's order; <figure>_err = model / reference - 1 at the reference's x;
+    an outcome recorded under another key (other overrides) is pending again."""
+    from vortexhub.study.results import table_rows
+    from vortexhub.study.sweep import _check_figures
+
+    (tmp_path / "ref.csv").write_text("# measured\nx,CL\n1.0,0.5\n2.0,\n")
+    study = load_study(write(tmp_path, """
+        scenario: freefall
+        parameters:
+          x: {key: run.t_end, values: [1.0, 2.0, 3.0]}
+        figures: [CL]
+        reference: {file: ref.csv, parameter: x, figures: {CL: CL}}
+    """))
+    cases = expand(study)
+    record = {cases[0].id: {"status": "ok", "figures": {"CL": 0.55}, "key": cases[0].key},
+              cases[1].id: {"status": "ok", "figures": {"CL": 1.0}, "key": "other"}}
+    from vortexhub.study.plots import reference_points
+
+    rows = table_rows(study, cases, record, reference_points(study))
+    assert [r["status"] for r in rows] == ["ok", "pending", "pending"]
+    assert rows[0]["CL_ref"] == 0.5 and rows[0]["CL_err"] == pytest.approx(0.1, rel=1e-12)
+    assert rows[1]["CL"] is None and rows[1]["CL_ref"] is None
+    outcome = {"status": "ok", "figures": {"CD": 0.1}}
+    _check_figures(study, outcome)
+    assert outcome["status"] == "failed" and "figures ['CL'] are not in summary.json" in \
+        outcome["error"]
