@@ -202,6 +202,7 @@ class ChannelInfo:
     count: int = 0
     start_ns: int | None = None
     end_ns: int | None = None
+    schema_data: bytes = b""  # the schema itself (a JSON schema: UTF-8 JSON)
 
 
 @dataclass
@@ -294,7 +295,7 @@ class McapFile:
             sch = schemas.get(ch.schema_id)
             info = ChannelInfo(cid, ch.topic, ch.message_encoding,
                                sch.name if sch else "", sch.encoding if sch else "",
-                               dict(ch.metadata))
+                               dict(ch.metadata), schema_data=bytes(sch.data) if sch else b"")
             times = counts.get(cid)
             if times:
                 info.count, info.start_ns, info.end_ns = len(times), min(times), max(times)

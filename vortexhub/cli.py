@@ -307,8 +307,17 @@ def replay(
     end: Annotated[float | None, typer.Option(help="End of the time slice [s].")] = None,
     out: Annotated[Path | None, typer.Option(
         help="Folder for the exports (default: next to FILE).")] = None,
+    serve: Annotated[bool, typer.Option(help="Stream the log over the Foxglove WebSocket "
+                                        "protocol on 127.0.0.1 instead (docs/mcap.md).")] = False,
+    port: Annotated[int, typer.Option(help="--serve: TCP port (0: any free one).")] = 8765,
+    speed: Annotated[float, typer.Option(help="--serve: playback speed (0: unpaced).")] = 1.0,
+    wait: Annotated[float, typer.Option(help="--serve: wait [s] for a client first.")] = 0.0,
 ) -> None:
     """Print a run log's summary and channels; export signals to CSV, PNG and VTK."""
+    if serve:
+        from vortexhub.replay_serve import serve_recording
+
+        raise typer.Exit(serve_recording(file, port=port, speed=speed, wait_for_client=wait))
     try:
         times = [float(t) for t in _split(vtk)] if vtk is not None else None
     except ValueError:

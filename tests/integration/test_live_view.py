@@ -22,6 +22,7 @@ from pathlib import Path
 
 import pytest
 
+import vortexhub
 import vortexhub.replay
 
 pytest.importorskip("foxglove")
@@ -125,3 +126,50 @@ def test_a_client_subscribes_to_cl_and_receives_it_live(tmp_path):
     logged = vortexhub.replay.open(out / "run.mcap")["aero/CL"]
     assert [t for t, _ in got] == list(logged.t_ns)
     assert [m["value"] for _, m in got] == list(logged.values)
+
+
+def test_replay_serve_streams_every_message_of_a_log(tmp_path):
+    """``vortexhub replay FILE --serve``: a client subscribed to every advertised channel
+    receives every message of a freefall log, byte for byte, at its log time."""
+    from vortexhub.adapters.mcap import McapFile
+
+    out = tmp_path / "run"
+    assert vortexhub.run("freefall", ["run.steps=20"], out=out).exit_code == 0
+    log = out / "run.mcap"
+    want: dict[str, list[tuple[int, bytes]]] = {}
+    for topic, t, data in McapFile(log).messages():
+        want.setdefault(topic, []).append((t, bytes(data)))
+    port = _free_port()
+    proc = subprocess.Popen(
+        [str(Path(sys.executable).with_name("vortexhub")), "replay", str(log), "--serve",
+         "--port", str(port), "--speed", "0", "--wait", "60"],
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True)
+    try:
+        deadline = time.monotonic() + 90
+        client = Client(port, deadline, proc)
+        topics: dict[int, str] = {}
+        got: dict[str, list[tuple[int, bytes]]] = {}
+        n_want = sum(map(len, want.values()))
+        while time.monotonic() < deadline and sum(map(len, got.values())) < n_want:
+            try:
+                op, data = client.frame()
+            except (ConnectionError, TimeoutError, OSError):
+                break
+            if op == 1:
+                msg = json.loads(data)
+                if msg.get("op") == "advertise":
+                    new = {c["id"]: c["topic"] for c in msg["channels"]}
+                    subs = [{"id": 1000 + i, "channelId": i} for i in new]
+                    topics.update({1000 + i: t for i, t in new.items()})
+                    client.send_json({"op": "subscribe", "subscriptions": subs})
+            elif op == 2 and data[0] == 1:
+                sub, t_ns = struct.unpack("<IQ", data[1:13])
+                got.setdefault(topics[sub], []).append((t_ns, bytes(data[13:])))
+            elif op == 8:
+                break
+        assert proc.wait(timeout=max(1.0, deadline - time.monotonic())) == 0
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGTERM)
+            proc.wait(timeout=10)
+    assert got == want
