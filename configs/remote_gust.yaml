@@ -19,4 +19,14 @@ plugins:
       connect: [tcp/127.0.0.1:7450]
       deadline_s: 5.0          # [s] per call; a late, dead or malformed peer fails the run
       startup_timeout_s: 30.0  # [s] waiting for the peer to announce itself
+      # the spec the peer must announce: `vortexhub check` builds the bus from it without the
+      # peer, and the run refuses a peer that announces another (docs/remote.md)
+      spec:
+        feedthrough: false
+        inputs:
+          - {name: aero/CL, unit: "1", optional: true}
+        outputs:
+          - {name: vehicle/v_N, unit: m/s, shape: [3], frame: N, start: [49.7, 0.0, 0.0]}
+          - {name: vehicle/position_N, unit: m, shape: [3], frame: N}
+          - {name: gust/w, unit: m/s}
   vtk: {enabled: false}

@@ -7,7 +7,9 @@ on the bus:
 
     spec()        waits for the token (``startup_timeout_s``), asks the peer for its spec
                   (once; cached) and returns it, so the bus checks units, shapes and cycles of
-                  a remote peer exactly as of a local plugin, before the run
+                  a remote peer exactly as of a local plugin, before the run; with
+                  ``config.spec`` (the spec declared in the scenario) it returns that one
+                  without the peer, and ``setup`` refuses a peer that announces another
     initialize    ``initialize`` over the wire (the peer runs its setup and initialize)
     get_outputs   ``outputs`` with the inputs of t_k; a peer whose outputs are all
                   non-feedthrough answers them with the previous ``step`` instead
@@ -42,6 +44,7 @@ from vortexhub.adapters.zenoh import (
     check_endpoint,
     check_key,
 )
+from vortexhub.adapters.zenoh_codec import PROTOCOL_VERSION
 from vortexhub.core.bus import Plugin, PluginSpec, SetupContext, Status
 from vortexhub.core.config.base import StrictModel
 from vortexhub.plugins.remote.protocol import (
@@ -52,6 +55,7 @@ from vortexhub.plugins.remote.protocol import (
     describe_error,
     parse_reply,
     request,
+    spec_differences,
     spec_from_json,
 )
 
@@ -75,6 +79,10 @@ class RemoteConfig(StrictModel):
         Endpoints to connect to (the peer's listen endpoint; loopback by default).
     listen : list of str
         Endpoints to listen on (default: an ephemeral loopback port).
+    spec : dict, optional
+        The spec the peer must announce, in the protocol's JSON form (``protocol`` may be
+        left out). Given, the bus is built from it without asking the peer (``vortexhub
+        check`` needs no peer) and ``setup`` refuses a peer that announces another.
     """
 
     key: str
@@ -83,6 +91,14 @@ class RemoteConfig(StrictModel):
     mode: Literal["peer", "client"] = "peer"
     connect: list[str] = Field(default_factory=lambda: [DEFAULT_ENDPOINT])
     listen: list[str] = Field(default_factory=list)
+    spec: dict | None = None
+
+    @field_validator("spec")
+    @classmethod
+    def _spec(cls, v: dict | None) -> dict | None:
+        if v is not None:
+            spec_from_json({"protocol": PROTOCOL_VERSION, **v})  # ProtocolError: a ValueError
+        return v
 
     @field_validator("key")
     @classmethod
@@ -115,6 +131,7 @@ class RemotePlugin(Plugin):
         self._t_ns = 0
         self._inputs: dict[str, np.ndarray] = {}
         self._next: tuple[int, dict] | None = None
+        self._checked = False
         self.ctx: SetupContext | None = None
 
     # ------------------------------------------------------------------ wire
@@ -185,15 +202,25 @@ class RemotePlugin(Plugin):
         return t_ns // self.ctx.dt_ns if self.ctx is not None else 0
 
     # ------------------------------------------------------------------ protocol
+    def _announced(self) -> tuple[PluginSpec, bool]:
+        """The peer's spec, asked over the wire (connects first)."""
+        self._connect()
+        msg = self._call("spec", -1)
+        try:
+            return spec_from_json(msg.header.get("spec"))
+        except ProtocolError as exc:
+            self._broken = True
+            raise RemoteCallError(f"peer '{self.peer}': {exc}") from None
+
     def spec(self) -> PluginSpec:
-        """The peer's spec (asked once over the wire; see the module docstring)."""
+        """The declared spec (``config.spec``), else the peer's, asked once and cached."""
         if self._spec is None:
-            self._connect()
-            msg = self._call("spec", -1)
-            try:
-                self._spec, self._can_checkpoint = spec_from_json(msg.header.get("spec"))
-            except ProtocolError as exc:
-                raise RemoteCallError(f"peer '{self.peer}': {exc}") from None
+            if self.config.spec is not None:
+                self._spec, _ = spec_from_json({"protocol": PROTOCOL_VERSION,
+                                                **self.config.spec})
+            else:
+                self._spec, self._can_checkpoint = self._announced()
+                self._checked = True
             if not self._spec.doc:
                 self._spec.doc = f"remote peer {self.peer}"
         return dataclasses.replace(self._spec, inputs=list(self._spec.inputs),
@@ -202,6 +229,14 @@ class RemotePlugin(Plugin):
     def setup(self, ctx: SetupContext) -> None:
         self.ctx = ctx
         self.spec()
+        if not self._checked:  # a declared spec: the peer must announce the same
+            announced, self._can_checkpoint = self._announced()
+            diff = spec_differences(self._spec, announced)
+            if diff:
+                self._broken = True
+                raise RemoteCallError(f"peer '{self.peer}' announced a spec that differs from "
+                                      f"config.spec: {'; '.join(diff)}")
+            self._checked = True
 
     def initialize(self, t_ns: int) -> None:
         c = self.ctx

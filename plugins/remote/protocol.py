@@ -241,3 +241,37 @@ def check_values(values: Mapping[str, Any], declared: list[Signal], what: str) -
             raise ProtocolError(f"{what}: '{s.name}' is not finite")
         out[s.name] = arr
     return out
+
+
+def spec_differences(declared: PluginSpec, announced: PluginSpec) -> list[str]:
+    """How a peer's announced spec differs from the one a scenario declared (empty: none).
+
+    Compared: the signals' names, units, shapes, dtypes and frames, which inputs are optional,
+    feedthrough per output and the period (start values and docs are the scenario's).
+    """
+    out = []
+
+    def key(s: Signal) -> tuple:
+        return s.unit, s.shape, s.dtype, s.frame
+
+    for side in ("inputs", "outputs"):
+        mine = {s.name: s for s in getattr(declared, side)}
+        theirs = {s.name: s for s in getattr(announced, side)}
+        for name in sorted(set(mine) | set(theirs)):
+            a, b = mine.get(name), theirs.get(name)
+            if a is None:
+                out.append(f"{side} '{name}' announced, not declared")
+            elif b is None:
+                out.append(f"{side} '{name}' declared, not announced")
+            elif key(a) != key(b) or (side == "inputs" and a.optional != b.optional):
+                out.append(f"{side} '{name}': declared {a.describe()}"
+                           f"{' optional' if a.optional else ''}, announced {b.describe()}"
+                           f"{' optional' if b.optional else ''}")
+            elif side == "outputs" and declared.is_feedthrough(name) != \
+                    announced.is_feedthrough(name):
+                out.append(f"output '{name}': declared feedthrough "
+                           f"{declared.is_feedthrough(name)}, announced "
+                           f"{announced.is_feedthrough(name)}")
+    if declared.period != announced.period:
+        out.append(f"period: declared {declared.period}, announced {announced.period}")
+    return out

@@ -191,3 +191,24 @@ def test_bad_key_and_endpoint_are_config_errors():
     text = str(err.value)
     assert "plugins.peer.config.key" in text and "connect" in text
 
+
+
+DECLARED = {"feedthrough": False, "inputs": [{"name": "ctrl/u"}],
+            "outputs": [{"name": "peer/x"},
+                        {"name": "peer/v", "unit": "m/s", "shape": [3], "frame": "N"}]}
+
+
+def test_declared_spec_builds_without_the_peer_and_is_checked_at_setup(tmp_path):
+    sc = scenario(free_port(), "test/declared", spec=DECLARED, startup_timeout_s=0.5)
+    sim = Simulation(sc, out=tmp_path / "nopeer")  # built: no peer needed
+    assert [s.name for s in sim.bus.specs["peer"].outputs] == ["peer/x", "peer/v"]
+    with peer(Integrator("peer"), "test/declared") as port:
+        ok = Simulation(scenario(port, "test/declared", spec=DECLARED), out=tmp_path / "ok")
+        assert ok.run().status == "OK"
+        wrong = {**DECLARED, "outputs": [{"name": "peer/x", "unit": "N"}, DECLARED["outputs"][1]]}
+        bad = Simulation(scenario(port, "test/declared", spec=wrong), out=tmp_path / "bad")
+        result = bad.run()
+    assert result.status == "FAILED"
+    err = result.report.errors[0]
+    assert err.method == "setup" and "differs from config.spec" in str(err), str(err)
+    assert "outputs 'peer/x'" in str(err)
