@@ -24,16 +24,19 @@ published, which it does every ``engine.particles_every`` ticks):
   they are valid even if the run stops early.
 
 Coordinates are in the world frame N (North-East-Down, z down) [m] as on the bus; ParaView
-shows them as they are (z down: use the camera's -Z view up). Each file says so in an XML
-comment after its declaration, with the units of its arrays, and carries field data ``time``
-[s] and ``tick``; each ``.pvd`` entry has the time as its ``timestep`` [s]. The files are
-plain VTK XML (field data before the piece, as VTK writes it), so vtk/pyvista, ParaView and
-meshio read them.
+shows them as they are (z down: use the camera's -Z view up). With ``frame: world`` they are in
+the MCAP viewer channels' frame instead (ENU, z up: ``x = y_N, y = x_N, z = -z_N``), vectors
+(Γ, cell vectors in N) too, so ParaView and Foxglove show the same picture. Each file says
+so in an XML comment after its declaration, with the units of its arrays, and carries field
+data ``time`` [s] and ``tick``; each ``.pvd`` entry has the time as its ``timestep`` [s].
+The files are plain VTK XML (field data before the piece, as VTK writes it), so vtk/pyvista,
+ParaView and meshio read them.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Literal
 
 import numpy as np
 from pydantic import Field
@@ -48,6 +51,14 @@ PARTICLES = "aero/particles"
 LIFTING_LINES = "aero/lifting_lines_N"
 FRAME_NOTE = ("vortexhub: points [m] in frame N (North-East-Down, z down, origin at the start "
               "point); field data time [s], tick")
+WORLD_NOTE = ("vortexhub: points [m] in frame world (East-North-Up, z up, origin at the start "
+              "point: x = y_N, y = x_N, z = -z_N, as the MCAP viewer channels); vectors too; "
+              "field data time [s], tick")
+
+
+def _enu(v: np.ndarray) -> np.ndarray:
+    """NED vectors (..., 3) to ENU (the viewer frame ``world``): a swap and a sign."""
+    return np.stack([v[..., 1], v[..., 0], -v[..., 2]], axis=-1)
 
 
 class VtkConfig(StrictModel):
@@ -65,6 +76,9 @@ class VtkConfig(StrictModel):
     cell_data : list of str or None
         Signals attached to the lifting-line cells; None attaches every array under ``aero/``
         whose length equals the number of segments.
+    frame : {'N', 'world'}
+        Frame of the points and vectors: ``N`` (NED, as on the bus) or ``world`` (ENU, z up,
+        the frame of the MCAP viewer channels); cell vectors in N are converted too.
     """
 
     every: int = Field(10, ge=1)
@@ -72,6 +86,7 @@ class VtkConfig(StrictModel):
     surfaces: bool = True
     folder: RunPath = "vtk"
     cell_data: list[str] | None = None
+    frame: Literal["N", "world"] = "N"
 
 
 class VtkWriter(Observer):
@@ -112,6 +127,8 @@ class VtkWriter(Observer):
                     self.per_surface.setdefault(parts[2], []).append(n)
             self.per_surface = {q: v for q, v in self.per_surface.items() if len(v) > 1}
         self.units = {_stem(n): cat[n].unit for n in self.cell_candidates}  # cell array units
+        self.n_vectors = {n for n in self.cell_candidates  # declared in N, or named so
+                          if cat[n].frame == "N" or n.endswith("_N")}
         self.units.update({q: cat[v[0]].unit for q, v in self.per_surface.items()})
         self.has_particles = self.config.particles and PARTICLES in cat
         self.has_lines = self.config.surfaces and LIFTING_LINES in cat
@@ -137,15 +154,15 @@ class VtkWriter(Observer):
         self._sizes: list[int] = []
         rows = np.asarray(snap.values.get(PARTICLES, ()), dtype=float).reshape(-1, 7)
         if self.has_particles and len(rows):  # no file for an empty field (meshio reads none)
-            gamma = rows[:, 3:6]
-            f = write_points(self.folder / f"particles_{snap.tick:06d}", rows[:, :3],
+            gamma, pts = self._v(rows[:, 3:6]), self._v(rows[:, :3])
+            f = write_points(self.folder / f"particles_{snap.tick:06d}", pts,
                              {"gamma": gamma, "gamma_norm": np.linalg.norm(gamma, axis=1),
                               "sigma": rows[:, 6]}, field_data=meta,
-                             note=f"{FRAME_NOTE}; gamma, gamma_norm [m^3/s], sigma [m]")
+                             note=f"{self._frame_note}; gamma, gamma_norm [m^3/s], sigma [m]")
             self.pvd["particles"].add(f, t)
             self.written.append(f)
         if self.has_lines and LIFTING_LINES in snap.values:
-            seg = np.asarray(snap.values[LIFTING_LINES], dtype=float).reshape(-1, 2, 3)
+            seg = self._v(np.asarray(snap.values[LIFTING_LINES], dtype=float).reshape(-1, 2, 3))
             cells = self._cell_data(snap, len(seg))
             f = write_segments(self.folder / f"lifting_lines_{snap.tick:06d}", seg, cells,
                                field_data=meta, note=self._note(cells))
@@ -154,7 +171,7 @@ class VtkWriter(Observer):
         for name in self.panel_sets:
             if name not in snap.values:
                 continue
-            quads = np.asarray(snap.values[name], dtype=float).reshape(-1, 4, 3)
+            quads = self._v(np.asarray(snap.values[name], dtype=float).reshape(-1, 4, 3))
             m = len(quads)
             cells = self._cell_data(snap, m)
             f = write_quads(self.folder / f"{_stem(name)}_{snap.tick:06d}", quads.reshape(-1, 3),
@@ -169,10 +186,18 @@ class VtkWriter(Observer):
                 raise ValueError(f"cell_data {shapes}: no lifting-line or panel set of that "
                                  f"length (cells: {sorted(set(self._sizes))})")
 
+    def _v(self, v: np.ndarray) -> np.ndarray:
+        """Points/vectors in N to the file's frame."""
+        return _enu(v) if self.config.frame == "world" else v
+
+    @property
+    def _frame_note(self) -> str:
+        return WORLD_NOTE if self.config.frame == "world" else FRAME_NOTE
+
     def _note(self, cells: dict[str, np.ndarray]) -> str:
         """The file's XML comment: the frame, and the unit of each cell array it holds."""
         arrays = ", ".join(f"{k} [{self.units.get(k, '1')}]" for k in cells)
-        return f"{FRAME_NOTE}; cell data: {arrays or 'none'}"
+        return f"{self._frame_note}; cell data: {arrays or 'none'}"
 
     def _cell_data(self, snap: Snapshot, m: int) -> dict[str, np.ndarray]:
         out = {}
@@ -181,7 +206,8 @@ class VtkWriter(Observer):
                 continue
             a = np.asarray(snap.values[name], dtype=float)
             if a.ndim >= 1 and a.shape[0] == m and (a.ndim == 1 or a.shape[1:] == (3,)):
-                out[_stem(name)] = a
+                out[_stem(name)] = (self._v(a) if a.ndim == 2 and name in self.n_vectors
+                                    else a)
                 self._used.add(name)
         for q, names in self.per_surface.items():
             if all(n in snap.values for n in names):

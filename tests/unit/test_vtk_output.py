@@ -194,6 +194,24 @@ def test_vtk_observer_writes_series(tmp_path):
     assert re.fullmatch(r"particles_\d{6}\.vtu", sets[-1].get("file"))
 
 
+def test_vtk_in_the_viewer_frame(tmp_path):
+    """frame: world writes ENU (x = y_N, y = x_N, z = -z_N), the MCAP viewer channels' frame:
+    points, Γ and cell vectors in N; exact (a swap and a sign)."""
+    bus = Bus([FakeEngine("aero"), VtkWriter("vtk", {"every": 4, "frame": "world"})],
+              to_ns(0.01), 8, run_dir=tmp_path)
+    assert bus.run().status == Status.OK
+    d = read_vtu(tmp_path / "vtk" / "particles_000008.vtu")
+    np.testing.assert_array_equal(d["Points/points"], [[0.0, i, 0.0] for i in range(8)])
+    np.testing.assert_array_equal(d["PointData/gamma"], np.tile([3.0, 0.0, -4.0], (8, 1)))
+    np.testing.assert_array_equal(d["PointData/gamma_norm"], np.full(8, 5.0))
+    d = read_vtu(tmp_path / "vtk" / "lifting_lines_000004.vtu")
+    np.testing.assert_array_equal(d["Points/points"], [[-1, 4, 0], [0, 4, 0], [0, 4, 0],
+                                                       [1, 4, 0]])
+    np.testing.assert_array_equal(d["CellData/wing_force_N"], np.tile([4.0, 4.0, -4.0], (2, 1)))
+    head = (tmp_path / "vtk" / "lifting_lines_000004.vtu").read_bytes()[:400].decode()
+    assert "frame world (East-North-Up, z up" in head
+
+
 def test_vtk_every_and_explicit_cell_data(tmp_path):
     assert VtkWriter("vtk").config.every == 10  # the default rate
     with pytest.raises(ValidationError, match="greater than or equal to 1"):
