@@ -200,3 +200,30 @@ def test_table_rows_reference_errors_pending_and_stale(tmp_path):
     _check_figures(study, outcome)
     assert outcome["status"] == "failed" and "figures ['CL'] are not in summary.json" in \
         outcome["error"]
+
+
+def test_a_study_folder_is_run_by_one_sweep_at_a_time(tmp_path):
+    """.sweep.lock holds the pid of the sweep running the folder; a live one refuses a second
+    sweep (before anything runs), one of an ended process is taken over."""
+    import os
+    import subprocess
+    import sys
+
+    from vortexhub.study import sweep
+    from vortexhub.study.sweep import LOCK, _lock
+
+    study = write(tmp_path, """
+        scenario: freefall
+        parameters:
+          t: {key: run.t_end, values: [0.01]}
+    """)
+    folder = tmp_path / "out"
+    folder.mkdir()
+    (folder / LOCK).write_text(f"{os.getppid()}\n")  # the process that started pytest: alive
+    with pytest.raises(ConfigError, match=r"another sweep \(pid \d+\) is running"):
+        sweep(study, out=folder)
+    assert not (folder / "results.json").exists()
+    ended = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                           capture_output=True, text=True, check=True, timeout=60)
+    (folder / LOCK).write_text(ended.stdout)
+    assert _lock(folder).read_text().strip() == str(os.getpid())

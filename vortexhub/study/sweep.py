@@ -12,6 +12,7 @@ What :func:`sweep` does, in order::
              or Client(tcp://host:port) / Client(scheduler_file=...)
     submit one task per case (vortexhub run in a child process of the worker)
     as each ends: record it, rewrite results.json/.csv/.parquet atomically
+             (the folder is locked meanwhile: .sweep.lock holds the pid)
     plots/<figure>_vs_<parameter>.png; the local cluster is closed
 
 A task that raises (its worker died, say) is recorded failed with the exception and the
@@ -22,6 +23,7 @@ from __future__ import annotations
 
 import datetime as _dt
 import logging
+import os
 import time
 import uuid
 from collections.abc import Callable
@@ -29,7 +31,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from vortexhub.core.config import ConfigError, load_scenario
+from vortexhub.core.config import ConfigError, ConfigProblem, load_scenario
 from vortexhub.study.cases import Case, expand
 from vortexhub.study.execute import local_plan, run_case
 from vortexhub.study.plots import plot_study, reference_points
@@ -44,7 +46,11 @@ CONNECT_TIMEOUT_S = 30
 
 @dataclass
 class SweepReport:
-    """What a sweep did: the study folder, the table rows and which cases ran."""
+    """What a sweep did: the study folder, the table rows and which cases ran.
+
+    ``ran``: the cases that finished this time; ``failed``: those that failed this time;
+    ``skipped``: those that had finished before; ``where``: the cluster (empty if nothing ran).
+    """
 
     folder: Path
     study: Study
@@ -66,15 +72,57 @@ def _now() -> str:
     return _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
 
 
-def _precheck(scenario: str, cases: list[Case]) -> dict[str, str]:
-    """``{case id: problems}`` of the cases whose scenario and overrides are refused."""
+def _precheck(scenario: str, cases: list[Case]) -> dict[str, ConfigError]:
+    """``{case id: error}`` of the cases whose scenario and overrides are refused."""
     refused = {}
     for case in cases:
         try:
             load_scenario(scenario, case.overrides)
         except ConfigError as exc:
-            refused[case.id] = "; ".join(str(p) for p in exc.problems)
+            refused[case.id] = exc
     return refused
+
+
+LOCK = ".sweep.lock"
+
+
+def _lock(folder: Path) -> Path:
+    """Take the study folder for this process (``.sweep.lock`` holds its pid).
+
+    Raises
+    ------
+    ConfigError
+        If another live process holds it (two sweeps would run the same cases twice).
+    """
+    path = folder / LOCK
+    for _ in range(2):
+        try:
+            fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+        except FileExistsError:
+            try:
+                pid = int(path.read_text().strip() or 0)
+            except (OSError, ValueError):
+                pid = 0
+            if pid and pid != os.getpid() and _alive(pid):
+                raise ConfigError([ConfigProblem(str(folder), "", f"another sweep (pid {pid}) "
+                                                 f"is running this study folder; wait for it "
+                                                 f"or stop it (its lock: {path})")]) from None
+            path.unlink(missing_ok=True)  # left by a process that has ended
+            continue
+        with os.fdopen(fd, "w") as fh:
+            fh.write(f"{os.getpid()}\n")
+        return path
+    raise ConfigError([ConfigProblem(str(folder), "", f"cannot take the lock {path}")])
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
 
 
 def _connect(scheduler: str | None, scheduler_file: str | Path | None, n_cases: int,
@@ -167,18 +215,31 @@ def sweep(study: str | Path | Study, *, out: str | Path | None = None,
     if isinstance(scenario, Exception):  # pragma: no cover - load_study checked it
         raise ConfigError([scenario])
     folder = Path(out) if out is not None else Path(root) / study.folder_name
-    record = load_record(folder)
-    done = {c.id for c in cases if not rerun and record.get(c.id, {}).get("status") == "ok"
-            and record[c.id].get("key") == c.key}
-    todo = [c for c in cases if c.id not in done]
-    refused = _precheck(scenario, todo)
-    if todo and len(refused) == len(todo):
-        first = todo[0]
-        try:
-            load_scenario(scenario, first.overrides)
-        except ConfigError as exc:
-            raise ConfigError([*exc.problems]) from None
+    made_folder = not folder.exists()
     folder.mkdir(parents=True, exist_ok=True)
+    lock = _lock(folder)
+    try:
+        record = load_record(folder)
+        done = {c.id for c in cases if not rerun and record.get(c.id, {}).get("status") == "ok"
+                and record[c.id].get("key") == c.key}
+        todo = [c for c in cases if c.id not in done]
+        refused = _precheck(scenario, todo)
+        if todo and len(refused) == len(todo):  # a study mistake, not a case's: nothing run
+            raise refused[todo[0].id]
+        return _sweep_in(folder, study, cases, scenario, record, done, todo, refused, t0,
+                         client=client, scheduler=scheduler, scheduler_file=scheduler_file,
+                         workers=workers, threads=threads, on_start=on_start, on_case=on_case)
+    finally:
+        lock.unlink(missing_ok=True)
+        if made_folder and not any(folder.iterdir()):
+            folder.rmdir()
+
+
+def _sweep_in(folder: Path, study: Study, cases: list[Case], scenario: str,
+              record: dict[str, dict], done: set[str], todo: list[Case],
+              refused: dict[str, ConfigError], t0: float, *, client, scheduler, scheduler_file,
+              workers, threads, on_start, on_case) -> SweepReport:
+    """The part of :func:`sweep` that runs with the study folder locked."""
     if study.path is not None:
         (folder / "study.yaml").write_text(study.path.read_text(encoding="utf-8"),
                                            encoding="utf-8")
@@ -210,7 +271,8 @@ def sweep(study: str | Path | Study, *, out: str | Path | None = None,
     for case in todo:
         if case.id in refused:
             finish(case, {"id": case.id, "status": "failed", "run_status": "", "figures": {},
-                          "error": f"refused by the scenario check: {refused[case.id]}"})
+                          "error": "refused by the scenario check: " + "; ".join(
+                              str(p) for p in refused[case.id].problems)})
     try:
         if runnable:
             _run_all(client, runnable, study, scenario, folder, per_case, finish)
