@@ -30,7 +30,9 @@ Rotor speeds (``rpm:``) are magnitudes in rev/min: the rotation sense is the rot
 ``CW``/``CCW``), never a sign of the signal. A negative constant is refused with the config; a
 function that goes negative on the run's time grid is reported at setup (key and first time),
 and a negative value met later (a run continued past the grid) stops the run naming the key.
-Nothing is clipped.
+Nothing is clipped. Collective pitch (``collective:``) [rad] is added by the engine to the
+twist of every blade of the rotor system (positive raises the leading edge), on top of each
+rotor's static ``collective_deg``; any sign.
 
 Position integration (velocity mode): ``position_N(t_k+1) = position_N(t_k) + ∫ v_N dt`` over
 the step, with each function's analytic integral (exact for constant, linear, ramp, sine,
