@@ -13,7 +13,9 @@ tcp/127.0.0.1). Cases:
 
 Printed per case: median and mean wall time per tick in-process and remote [ms], the added
 time per tick [ms] (median remote - median local) and, for the array, the payload throughput
-[MB/s] (bytes in + out per tick over the added time). Target (issue 15): <= 1 ms added per
+[MB/s] (bytes in + out per tick over the added time), and the median of a raw Zenoh
+request/reply of the same size between the same two processes (what the protocol adds on top
+of the transport is the difference). Target (issue 15): <= 1 ms added per
 tick for scalars. The figures depend on the load of the machine (/proc/loadavg is printed).
 
 Run::
@@ -81,12 +83,29 @@ class Model(Plugin):
 
 
 def peer_main(case: str, port: int) -> None:
-    """The peer process: serve Model(case) until SIGTERM."""
-    from vortexhub.remote import serve
+    """The peer process: serve Model(case) (and a raw echo, bench/echo) until SIGTERM."""
+    from vortexhub.adapters.zenoh import SessionConfig
+    from vortexhub.remote import PeerServer
 
     Model.case = case
-    serve(Model("model"), key=f"bench/{case}", listen=[f"tcp/127.0.0.1:{port}"],
-          ready=lambda: print("ready", flush=True))
+    server = PeerServer(Model("model"), f"bench/{case}",
+                        SessionConfig(listen=[f"tcp/127.0.0.1:{port}"])).start()
+    server._session.serve("bench/echo", lambda data: data)
+    print("ready", flush=True)
+    server.serve_forever()
+
+
+def time_raw(plugin, n: int, size: int) -> list[float]:
+    """Raw Zenoh request/reply of ``size`` bytes to the peer's echo [s each], same session."""
+    plugin._connect()
+    payload = b"x" * size
+    times = []
+    for _ in range(n):
+        t0 = time.perf_counter()
+        plugin._session.call("bench/echo", payload, 5.0)
+        times.append(time.perf_counter() - t0)
+    plugin._close()
+    return times
 
 
 def time_bus(plugins: list[Plugin], ticks: int) -> list[float]:
@@ -130,6 +149,8 @@ def run_case(case: str, ticks: int) -> dict:
         remote_plugin = RemotePlugin("model", {"key": f"bench/{case}",
                                                "connect": [f"tcp/127.0.0.1:{port}"]})
         remote = time_bus([Source("src"), remote_plugin], ticks)
+        raw = time_raw(RemotePlugin("echo", {"key": f"bench/{case}", "connect": [
+            f"tcp/127.0.0.1:{port}"]}), ticks, 150 if case != "array" else 560_200)
     finally:
         os.kill(proc.pid, signal.SIGTERM)
         try:
@@ -144,6 +165,7 @@ def run_case(case: str, ticks: int) -> dict:
            "remote_median_ms": ms * statistics.median(remote),
            "remote_mean_ms": ms * statistics.fmean(remote)}
     out["added_ms"] = out["remote_median_ms"] - out["local_median_ms"]
+    out["raw_rtt_median_ms"] = ms * statistics.median(raw)
     if case == "array":
         nbytes = 2 * N_ROWS * 7 * 8
         out["MB_per_s"] = nbytes / 1e6 / (out["added_ms"] / 1e3)
@@ -177,7 +199,8 @@ def main() -> None:
         extra = f", {r['MB_per_s']:.0f} MB/s" if "MB_per_s" in r else ""
         print(f"{case:13s} {r['ticks']:5d} ticks: local {r['local_median_ms']:.3f} ms "
               f"(mean {r['local_mean_ms']:.3f}), remote {r['remote_median_ms']:.3f} ms "
-              f"(mean {r['remote_mean_ms']:.3f}) -> added {r['added_ms']:.3f} ms/tick{extra}",
+              f"(mean {r['remote_mean_ms']:.3f}) -> added {r['added_ms']:.3f} ms/tick{extra}; "
+              f"raw Zenoh round trip {r['raw_rtt_median_ms']:.3f} ms",
               flush=True)
 
 
