@@ -30,6 +30,7 @@ from __future__ import annotations
 import dataclasses
 import threading
 import uuid
+import weakref
 from typing import Literal
 
 import numpy as np
@@ -148,6 +149,8 @@ class RemotePlugin(Plugin):
         c = self.config
         self._session = open_session(SessionConfig(c.mode, c.listen, c.connect,
                                                    security_from_env()))
+        # a bus that is built but never run (check, a wiring error) closes it when dropped
+        weakref.finalize(self, self._session.close)
         self._session.watch(alive_key(c.key), self._alive)
         try:
             self._session.wait_alive(alive_key(c.key), self._alive, c.startup_timeout_s)
