@@ -46,6 +46,7 @@ def service(tmp_path_factory):
     client = None
     try:
         client = ServiceClient([f"tcp/127.0.0.1:{port}"], timeout_s=120.0)
+        client.session_config_connect = f"tcp/127.0.0.1:{port}"
         client.wait_ready(60.0)
         yield client
     finally:
@@ -137,3 +138,17 @@ def test_full_run_through_the_service_equals_the_cli_run(service, tmp_path):
     assert summary["figures"] == ref["figures"]
     assert "aero/n_particles" in seen
 
+
+
+def test_client_commands(service, tmp_path):
+    endpoint = service.session_config_connect
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("run: {dt: 0.01, stpes: 2}\n")
+    base = [sys.executable, "-m", "vortexhub.cli", "client"]
+    listed = subprocess.run([*base, "scenarios", "--connect", endpoint], capture_output=True,
+                            text=True, timeout=120)
+    assert listed.returncode == 0 and "vortex_ring" in listed.stdout, listed.stderr[-2000:]
+    checked = subprocess.run([*base, "validate", str(bad), "--connect", endpoint],
+                             capture_output=True, text=True, timeout=120)
+    assert checked.returncode == 2 and "run.stpes: unknown key" in checked.stderr
+    still_up(service)
