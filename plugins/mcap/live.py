@@ -71,10 +71,15 @@ class LiveView(Observer):
 
         cfg = self.config
         self._ctx = foxglove.Context()
-        self.server = foxglove.start_server(name=f"vortexhub {ctx.case}", host=cfg.host,
-                                            port=cfg.port, context=self._ctx,
-                                            capabilities=[foxglove.Capability.Time],
-                                            server_listener=_listener(self._subscribed))
+        try:
+            self.server = foxglove.start_server(name=f"vortexhub {ctx.case}", host=cfg.host,
+                                                port=cfg.port, context=self._ctx,
+                                                capabilities=[foxglove.Capability.Time],
+                                                server_listener=_listener(self._subscribed))
+        except RuntimeError as exc:
+            raise ValueError(f"plugin '{self.name}' (live): cannot serve on {cfg.host}:"
+                             f"{cfg.port} ({exc}); give another config.port (0: any free "
+                             "one)") from None
         self.port = self.server.port
         ctx.log.info("live view: ws://%s:%d (Foxglove: open connection)", cfg.host, self.port)
         status_names = {int(s): s.name for s in Status}

@@ -173,3 +173,17 @@ def test_replay_serve_streams_every_message_of_a_log(tmp_path):
             os.killpg(proc.pid, signal.SIGTERM)
             proc.wait(timeout=10)
     assert got == want
+
+
+def test_a_busy_port_is_a_clear_error(tmp_path):
+    from vortexhub.core.bus import SetupContext
+    from vortexhub.plugins.mcap.live import LiveView
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        s.listen()
+        port = s.getsockname()[1]
+        view = LiveView("live", {"port": port})
+        with pytest.raises(ValueError, match=rf"plugin 'live' \(live\): cannot serve on "
+                                             rf"127.0.0.1:{port} .*give another config.port"):
+            view.setup(SetupContext(1_000_000, 1, tmp_path))
