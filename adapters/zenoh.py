@@ -29,6 +29,7 @@ from __future__ import annotations
 import os
 import re
 import threading
+import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -206,6 +207,7 @@ class Session:
         RemoteError
             The queryable answered with an error reply (its payload in ``payload``).
         """
+        t0 = time.monotonic()
         try:
             replies = self.raw.get(key, payload=payload, timeout=timeout_s)
         except self._z.ZError as exc:
@@ -219,7 +221,10 @@ class Session:
         if ok is not None:
             return ok.payload.to_bytes()
         data = reply.err.payload.to_bytes()
-        if data == b"Timeout":  # Zenoh's own error reply when the query times out
+        # Zenoh's own error reply when the query times out ("Timeout" in 1.x); ours are
+        # messages (magic VXHB)
+        if data == b"Timeout" or (not data.startswith(b"VXHB")
+                                  and time.monotonic() - t0 >= 0.9 * timeout_s):
             raise ZenohTimeout(f"no reply from {key} within {timeout_s:g} s")
         raise RemoteError(f"error reply from {key}", data)
 
@@ -293,12 +298,24 @@ class Session:
             raise ZenohTimeout(f"no peer announced itself at {key} within {timeout_s:g} s")
 
     # ------------------------------------------------------------------ pub / sub
-    def publisher(self, key: str) -> Callable[[bytes], None]:
-        """A function that publishes bytes on ``key`` (drops when congested)."""
+    def publisher(self, key: str) -> Any:
+        """A publisher on ``key`` (``.put(bytes)``; drops when congested); see :meth:`drop`."""
         z = self._z
-        pub = self.raw.declare_publisher(key, congestion_control=z.CongestionControl.DROP)
+        try:
+            pub = self.raw.declare_publisher(key, congestion_control=z.CongestionControl.DROP)
+        except z.ZError as exc:
+            raise _zerr(exc, f"publisher {key}") from None
         self._keep.append(pub)
-        return pub.put
+        return pub
+
+    def drop(self, obj: Any) -> None:
+        """Undeclare a publisher, subscriber, queryable or token of this session."""
+        if obj in self._keep:
+            self._keep.remove(obj)
+        try:
+            obj.undeclare()
+        except Exception:  # noqa: BLE001, S110 - already gone
+            pass
 
     def subscribe(self, key: str, callback: Callable[[str, bytes], None]) -> Any:
         """Call ``callback(key, payload)`` for every sample on ``key`` (wildcards allowed)."""

@@ -70,7 +70,7 @@ def _error(exc: BaseException, op: str) -> RemoteError:
 class Run:
     """One scenario run of the service, stepped in its own thread."""
 
-    def __init__(self, run_id: str, sim: Any, paused: bool, publish):
+    def __init__(self, run_id: str, sim: Any, paused: bool, publish, unpublish):
         self.id, self.sim, self.token = run_id, sim, secrets.token_hex(16)
         self.state = "paused" if paused else "running"
         self.pending = 0
@@ -78,7 +78,7 @@ class Run:
         self.summary: dict | None = None
         self.error = ""
         self.cond = threading.Condition()
-        self._publish = publish
+        self._publish, self._unpublish = publish, unpublish
         self.thread = threading.Thread(target=self._loop, name=f"run-{run_id}", daemon=True)
 
     def _loop(self) -> None:
@@ -105,6 +105,7 @@ class Run:
                 self.summary = json_safe(sim.finish().summary)
             except Exception as exc:  # noqa: BLE001
                 self.error = self.error or f"{type(exc).__name__}: {exc}"
+            self._unpublish(self)
             with self.cond:
                 self.state = "finished"
                 self.cond.notify_all()
@@ -162,7 +163,7 @@ class Service:
         self._lock = threading.Lock()
         self._count = 0
         self._session = None
-        self._pubs: dict[str, Any] = {}
+        self._pubs: dict[str, dict[str, Any]] = {}
         self._last_pub: dict[str, float] = {}
 
     # ------------------------------------------------------------------ lifetime
@@ -277,7 +278,7 @@ class Service:
             stem = "".join(c if c.isalnum() or c in "_-" else "_"
                            for c in sim.scenario.name)[:40] or "run"
             run = Run(f"{stem}-{self._count:03d}", sim, bool(header.get("paused")),
-                      self._publish)
+                      self._publish, self._unpublish)
             self.runs[run.id] = run
         run.thread.start()
         log.info("run %s started (%s)", run.id, sim.scenario.case)
@@ -333,18 +334,24 @@ class Service:
             return
         self._last_pub[run.id] = now
         head = {"tick": sim.tick - 1, "t_s": sim.t}
+        pubs = self._pubs.setdefault(run.id, {})
         for name, value in sim.bus.values.items():
             if value.nbytes > self.publish_max_bytes:
                 continue
-            key = f"{self.prefix}/{run.id}/{name}"
-            pub = self._pubs.get(key)
-            if pub is None:
+            if name not in pubs:
                 try:
-                    pub = self._pubs[key] = self._session.publisher(key)
+                    pubs[name] = self._session.publisher(f"{self.prefix}/{run.id}/{name}")
                 except Exception:  # noqa: BLE001 - a signal name Zenoh refuses is not published
-                    self._pubs[key] = pub = (lambda _b: None)
-            try:
-                pub(encode(head, {name: value}))
-            except Exception as exc:  # noqa: BLE001 - publishing never stops a run
-                log.debug("publish %s: %s", key, exc)
+                    pubs[name] = None
+            if pubs[name] is not None:
+                try:
+                    pubs[name].put(encode(head, {name: value}))
+                except Exception as exc:  # noqa: BLE001 - publishing never stops a run
+                    log.debug("publish %s: %s", name, exc)
+
+    def _unpublish(self, run: Run) -> None:
+        """Undeclare the publishers of a finished run."""
+        for pub in self._pubs.pop(run.id, {}).values():
+            if pub is not None and self._session is not None:
+                self._session.drop(pub)
 
