@@ -103,3 +103,24 @@ def test_quadrotor_mass_block():
                                                                                      abs=1e-12)
     I = np.asarray(m.inertia_B)
     assert I[0, 0] == pytest.approx(I[1, 1], rel=1e-9) and I[2, 2] > I[0, 0]
+
+
+@pytest.mark.parametrize("case", ["quadrotor_hover_step", "quadrotor_forward"])
+def test_quadrotor_scenarios_close_the_loop_for_a_few_steps(tmp_path, case):
+    """A few ticks of each packaged quadrotor scenario (the full runs: tests/validation/
+    test_quadrotor.py): JSBSim holds the vehicle, the four controller FMUs run on the bus, the
+    motors publish every rotor speed the engine turns its rotors at, and the mixer commands
+    the hover thrust: m g = 11.77 N as four equal rotor speeds."""
+    sc = vh.load_scenario(case, ["run.t_end=0.004", "plugins.vtk.enabled=false"])
+    sim = vh.Simulation(sc, out=tmp_path / "run", force=True)
+    for _ in range(8):
+        sim.step()
+    v = dict(sim.values)
+    sim.finish()
+    assert float(v["ctrl/thrust"]) == pytest.approx(1.2 * 9.80665, rel=1e-9)
+    rpm = [float(v[f"vehicle/rpm/m{i}"]) for i in range(1, 5)]
+    assert rpm == pytest.approx([rpm[0]] * 4, rel=1e-9)
+    # the engine steps every 2 ticks (period 2): its rotors turn at the speed of its last step,
+    # one motor step older (the lag moves it by ~1e-5 per tick here)
+    assert [float(v[f"aero/r{i}/rpm"]) for i in range(1, 5)] == pytest.approx(rpm, rel=1e-4)
+    assert np.allclose(v["vehicle/position_N"], 0.0, atol=1e-9)  # held until release

@@ -15,6 +15,7 @@ from vortexhub.core.bus import Status
 from vortexhub.core.bus.harness import drive
 from vortexhub.core.config import ConfigError, load_scenario
 from vortexhub.plugins.fmu import build
+from vortexhub.plugins.fmu.build import SHIPPED
 from vortexhub.plugins.fmu.config import FMUConfig
 from vortexhub.plugins.fmu.plugin import FMUPlugin
 
@@ -82,8 +83,8 @@ def test_missing_file_is_reported_relative_to_the_scenario(tmp_path):
         load_scenario(scenario)
     assert [str(p) for p in info.value.problems] == [
         f"case.yaml: plugins.ctrl.config: fmu: file not found: "
-        f"{tmp_path / 'controllers' / 'missing.fmu'} (or give a shipped FMU: pid, smd, "
-        "smd_torsion)"]
+        f"{tmp_path / 'controllers' / 'missing.fmu'} (or give a shipped FMU: "
+        f"{', '.join(SHIPPED)})"]
 
 
 def test_wrong_names_reach_the_scenario_loader(tmp_path):
