@@ -8,7 +8,8 @@ same overrides and the same ``NUMBA_NUM_THREADS`` (1) as the study's cases, so t
 be equal exactly (the same deterministic program twice). Cheap scenarios: ``vortex_ring`` with
 3 steps (846 particles, direct sum) and ``freefall`` (JSBSim, tens of ms of flight).
 External processes (``dask scheduler``, ``dask worker``) listen on 127.0.0.1 at free ports,
-every wait is bounded and each process is stopped by its PID in a ``finally``.
+every wait is bounded and each process is stopped by its PID in a ``finally``; the local
+cluster's scheduler and workers listen on 127.0.0.1 only.
 """
 
 from __future__ import annotations
@@ -76,9 +77,19 @@ def assert_same_figures(rows: list[dict], singles: dict[str, dict], figures: lis
 
 
 def test_local_cluster_matches_single_runs(tmp_path):
+    import psutil
+
+    listening = []
+
+    def on_start(todo, done, where):  # the cluster is up: every server socket on loopback
+        for proc in [psutil.Process(), *psutil.Process().children(recursive=True)]:
+            listening.extend(c.laddr.ip for c in proc.net_connections(kind="inet")
+                             if c.status == psutil.CONN_LISTEN)
+
     study_file = write(tmp_path, RING, "ring.yaml")
-    report = sweep(study_file, root=tmp_path / "studies", threads=1)
+    report = sweep(study_file, root=tmp_path / "studies", threads=1, on_start=on_start)
     assert report.where.startswith("local cluster on 127.0.0.1: 2 workers x 1 numba threads")
+    assert len(listening) >= 3 and set(listening) == {"127.0.0.1"}, listening
     assert report.ok and sorted(report.ran) == ["gamma-1", "gamma-1.5"]
     folder = tmp_path / "studies" / "ring_tiny"
     for name in ("results.csv", "results.parquet", "results.json", "study.yaml"):

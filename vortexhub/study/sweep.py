@@ -141,6 +141,9 @@ def _connect(scheduler: str | None, scheduler_file: str | Path | None, n_cases: 
     env = {v: str(per_case) for v in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS")}
     cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
                            host="127.0.0.1", dashboard_address=None, scheduler_port=0,
+                           # no dashboard; the scheduler's HTTP routes (health, metrics) on a
+                           # free loopback port instead of 8787
+                           scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
                            silence_logs=logging.ERROR, env=env)
     client = Client(cluster)
     return client, cluster, per_case, (f"local cluster on 127.0.0.1: {n_workers} workers x "
