@@ -257,6 +257,8 @@ class McapLogger(Observer):
                 self._last_cloud = v
                 w.write_json(ch.cid, t, codec.point_cloud(t, v))
             elif ch.kind == "lines" and self._vlines is not None:
+                if k % self.config.geometry_every:
+                    continue  # placed by /tf: only at ticks that write one
                 pose = self._pose.pose(values, t)
                 msg = None if pose is None else self._vlines.update(t, v, *pose)
                 if msg is not None:  # static geometry once, the moving parts when they move
