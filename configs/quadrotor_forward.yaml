@@ -21,8 +21,10 @@ engine:
   particles_every: 200          # [engine steps] aero/particles in the MCAP every 0.2 s
   wake:
     p_per_step: 3
-    sigma: 0.0534
-    control: {box_B: {min: [-0.45, -0.45, -0.25], max: [0.45, 0.45, 0.35]}}
+    sigma: 0.035
+    min_gamma: 0.002            # [m^2/s] 0.5 % of the blade circulation: no particles for
+                                # the unsteady shedding of a rotor in steady flight
+    control: {box_B: {min: [-0.45, -0.45, -0.25], max: [0.45, 0.45, 0.28]}}
   vpm: {integrator: euler, relaxation: pedrizzetti, evaluator: {mode: auto, accuracy: 1.0e-3}}
 plugins:
   aero: {period: 2}
@@ -100,9 +102,10 @@ plugins:
     config:
       fmu: quad_mixer
       fmi_version: 2
-      # k_T, k_Q of the engine's own rotor in this vehicle (hover probe at 6010 rpm:
-      # CT 0.0732, CQ 0.00399 at rho 1.225): T = k_T rpm^2, Q = k_Q rpm^2
-      parameters: {arm_length: 0.225, k_T: 8.265e-8, k_Q: 1.081e-9, rpm_min: 1000.0,
+      # k_T, k_Q of the engine's own rotor at these numerics (prescribed hover at 6000 rpm:
+      # CT 0.0777 isolated, about 3 % less in the quadrotor; CQ 0.0041 at rho 1.225):
+      # T = k_T rpm^2, Q = k_Q rpm^2
+      parameters: {arm_length: 0.225, k_T: 8.47e-8, k_Q: 1.11e-9, rpm_min: 1000.0,
                    rpm_max: 9000.0}
       inputs:
         thrust: ctrl/thrust
@@ -116,7 +119,7 @@ plugins:
     config:
       fmu: motor_lag
       fmi_version: 2
-      parameters: {tau: 0.03, rpm_start: 5970.0}   # [s]; start at the hover speed of k_T
+      parameters: {tau: 0.03, rpm_start: 5894.0}   # [s]; start at the hover speed of k_T
       inputs: {rpm_cmd_1: ctrl/rpm_cmd/m1, rpm_cmd_2: ctrl/rpm_cmd/m2,
                rpm_cmd_3: ctrl/rpm_cmd/m3, rpm_cmd_4: ctrl/rpm_cmd/m4}
       outputs: {rpm_1: vehicle/rpm/m1, rpm_2: vehicle/rpm/m2, rpm_3: vehicle/rpm/m3,

@@ -15,13 +15,15 @@
 # steps every 2 ticks (period 2: 1 ms, 36 deg of rotor turn at 6000 rpm, 10 steps per
 # revolution), its loads held in between.
 #
-# Aero numerics (reduced fidelity, chosen here from hover probes of this vehicle at 6010 rpm,
-# prescribed, 10 revolutions; isolated-rotor reference CT 0.072): 8 blade elements, 3 particles
-# per node and step, sigma = lambda 2 pi R / (steps/rev * p) = 2.125 * 2 pi 0.12 / 30 = 0.0534
-# m (FLOWUnsteady's rule, docs/theory_rotor.md "Wake"), Euler steps, the wake kept in a body
-# box reaching 0.35 m (about 3 R) below the rotors (the far wake does not reach back up).
-# Higher fidelity: --set engine.vpm.integrator=rk3 and a finer aero step (plugins.aero.period=1
-# with 20 steps per revolution and sigma 0.0267).
+# Aero numerics (reduced fidelity, chosen from prescribed-hover probes at 6000 rpm, 10
+# revolutions, docs/multirotor.md "Numerics"): 8 blade elements, 10 steps per revolution, 3
+# particles per node and step with cores sigma = 0.035 m (overlap 1.4 of the tip's particle
+# spacing; FLOWUnsteady's rule sigma = 2.125 * 2 pi R / 30 = 0.053 m over-predicts CT by 19 %
+# at this step), Euler steps, no particles for circulation changes below 0.5 % of the blades'
+# (min_gamma), the wake kept in a body box reaching 0.31 m (2.6 R) below the rotors. One
+# isolated rotor at these numerics: CT 0.0777 (+8 % on the experiment's 0.072).
+# Higher fidelity: --set plugins.aero.period=1 (20 steps per revolution) with
+# engine.wake.sigma=0.0175 and engine.vpm.integrator=rk3 (about 8x the cost).
 #
 # Figures (summary.json, the multirotor monitor): hover_rpm vs hover_rpm_isolated (thrust =
 # weight at the isolated-rotor CT), thrust_fluctuation_pct; climb_* and lateral_* rise time,
@@ -35,8 +37,10 @@ engine:
   particles_every: 200          # [engine steps] aero/particles in the MCAP every 0.2 s
   wake:
     p_per_step: 3
-    sigma: 0.0534
-    control: {box_B: {min: [-0.45, -0.45, -0.25], max: [0.45, 0.45, 0.35]}}
+    sigma: 0.035
+    min_gamma: 0.002            # [m^2/s] 0.5 % of the blade circulation: no particles for
+                                # the unsteady shedding of a rotor in steady flight
+    control: {box_B: {min: [-0.45, -0.45, -0.25], max: [0.45, 0.45, 0.28]}}
   vpm: {integrator: euler, relaxation: pedrizzetti, evaluator: {mode: auto, accuracy: 1.0e-3}}
 plugins:
   aero: {period: 2}
@@ -101,9 +105,10 @@ plugins:
     config:
       fmu: quad_mixer
       fmi_version: 2
-      # k_T, k_Q of the engine's own rotor in this vehicle (hover probe at 6010 rpm:
-      # CT 0.0732, CQ 0.00399 at rho 1.225): T = k_T rpm^2, Q = k_Q rpm^2
-      parameters: {arm_length: 0.225, k_T: 8.265e-8, k_Q: 1.081e-9, rpm_min: 1000.0,
+      # k_T, k_Q of the engine's own rotor at these numerics (prescribed hover at 6000 rpm:
+      # CT 0.0777 isolated, about 3 % less in the quadrotor; CQ 0.0041 at rho 1.225):
+      # T = k_T rpm^2, Q = k_Q rpm^2
+      parameters: {arm_length: 0.225, k_T: 8.47e-8, k_Q: 1.11e-9, rpm_min: 1000.0,
                    rpm_max: 9000.0}
       inputs:
         thrust: ctrl/thrust
@@ -117,7 +122,7 @@ plugins:
     config:
       fmu: motor_lag
       fmi_version: 2
-      parameters: {tau: 0.03, rpm_start: 5970.0}   # [s]; start at the hover speed of k_T
+      parameters: {tau: 0.03, rpm_start: 5894.0}   # [s]; start at the hover speed of k_T
       inputs: {rpm_cmd_1: ctrl/rpm_cmd/m1, rpm_cmd_2: ctrl/rpm_cmd/m2,
                rpm_cmd_3: ctrl/rpm_cmd/m3, rpm_cmd_4: ctrl/rpm_cmd/m4}
       outputs: {rpm_1: vehicle/rpm/m1, rpm_2: vehicle/rpm/m2, rpm_3: vehicle/rpm/m3,
