@@ -8,8 +8,8 @@ References and tolerances:
   the trim speed within 10 % of the isolated-rotor speed; the margin is the rotor–rotor
   interaction (the side-by-side pair at s/D = 0.1 loses 14.6 % of its CT at these numerics,
   configs/rotor_rotor.yaml, i.e. +7.6 % of speed; the quadrotor's tip gap is s/D = 0.33) plus
-  the reduced-fidelity wake's own CT error (+12 % at 10 steps per revolution, 3 particles per
-  step, measured on this vehicle in prescribed hover), each shifting the trim speed by ~6 %;
+  the reduced-fidelity wake's own CT error (+8 % for one rotor at the scenario's numerics,
+  docs/multirotor.md "Numerics", i.e. -4 % of speed);
 - forward flight: steady trims at 2.5 and 5 m/s, nose down (a multirotor tilts its thrust
   forward against the drag) and more so at the higher speed.
 Runs through the front door (tens of minutes on 2 cores).
