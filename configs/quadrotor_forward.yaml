@@ -40,6 +40,7 @@ plugins:
     config:
       fmu: quad_position
       fmi_version: 2
+      step: 0.0005                  # [s] = run.dt (the FMU's default 0.01 s is informative)
       # altitude: omega_n 4 rad/s, zeta 0.9; position 2 1/s -> velocity PI 5 1/s
       parameters: {mass: 1.2, kp_z: 16.0, ki_z: 4.0, kd_z: 7.2, kp_xy: 2.0, v_xy_max: 7.0,
                    kp_vxy: 5.0, ki_vxy: 1.0, tilt_max: 0.5236, thrust_min: 2.0,
@@ -80,6 +81,7 @@ plugins:
     config:
       fmu: quad_attitude
       fmi_version: 2
+      step: 0.0005                  # [s] = run.dt (the FMU's default 0.01 s is informative)
       # omega_n 15 rad/s, zeta 0.7 on roll and pitch (3x the velocity loop)
       parameters: {Ixx: 0.01248, Iyy: 0.01248, Izz: 0.02382, kp_roll: 225.0, ki_roll: 20.0,
                    kd_roll: 21.0, kp_pitch: 225.0, ki_pitch: 20.0, kd_pitch: 21.0}
@@ -102,6 +104,7 @@ plugins:
     config:
       fmu: quad_mixer
       fmi_version: 2
+      step: 0.0005                  # [s] = run.dt (the FMU's default 0.01 s is informative)
       # k_T, k_Q of the engine's own rotor at these numerics (prescribed hover at 6000 rpm:
       # CT 0.0777 isolated, about 3 % less in the quadrotor; CQ 0.0041 at rho 1.225):
       # T = k_T rpm^2, Q = k_Q rpm^2
@@ -119,6 +122,7 @@ plugins:
     config:
       fmu: motor_lag
       fmi_version: 2
+      step: 0.0005                  # [s] = run.dt (the FMU's default 0.01 s is informative)
       parameters: {tau: 0.03, rpm_start: 5894.0}   # [s]; start at the hover speed of k_T
       inputs: {rpm_cmd_1: ctrl/rpm_cmd/m1, rpm_cmd_2: ctrl/rpm_cmd/m2,
                rpm_cmd_3: ctrl/rpm_cmd/m3, rpm_cmd_4: ctrl/rpm_cmd/m4}
