@@ -84,3 +84,41 @@ def test_a_port_in_use_is_our_error():
         port = s.getsockname()[1]
         with pytest.raises(ZenohError, match="cannot open a Zenoh session"):
             open_session(SessionConfig(listen=[f"tcp/127.0.0.1:{port}"]))
+
+
+def test_user_password_from_env_is_enforced(tmp_path):
+    """A client with the listed password is answered; with another it never connects."""
+    import time
+
+    from vortexhub.adapters.zenoh import PeerGone
+
+    users = tmp_path / "users.txt"
+    users.write_text("alice:wonder\n")
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    srv = open_session(SessionConfig(listen=[f"tcp/127.0.0.1:{port}"], security=security_from_env(
+        {"VORTEXHUB_ZENOH_USERS_FILE": str(users), "VORTEXHUB_ZENOH_USER": "alice",
+         "VORTEXHUB_ZENOH_PASSWORD": "wonder"})))
+    try:
+        srv.serve("t/echo", lambda b: b)
+        for password, ok in (("wonder", True), ("wrong", False)):
+            cli = open_session(SessionConfig(connect=[f"tcp/127.0.0.1:{port}"],
+                                             security=security_from_env(
+                {"VORTEXHUB_ZENOH_USER": "alice", "VORTEXHUB_ZENOH_PASSWORD": password})))
+            try:
+                end = time.monotonic() + (5.0 if ok else 2.0)
+                while True:  # the connection comes up asynchronously
+                    try:
+                        answered = cli.call("t/echo", b"hi", 2.0) == b"hi"
+                        break
+                    except PeerGone:
+                        if time.monotonic() > end:
+                            answered = False
+                            break
+                        time.sleep(0.1)
+                assert answered is ok, password
+            finally:
+                cli.close()
+    finally:
+        srv.close()
