@@ -20,7 +20,7 @@ engine:
   vehicle: {include: vehicles/quadrotor.yaml}
   particles_every: 200          # [engine steps] aero/particles in the MCAP every 0.2 s
   wake:
-    p_per_step: 3
+    p_per_step: 1
     sigma: 0.035
     min_gamma: 0.002            # [m^2/s] 0.5 % of the blade circulation: no particles for
                                 # the unsteady shedding of a rotor in steady flight
@@ -106,7 +106,7 @@ plugins:
       fmi_version: 2
       step: 0.0005                  # [s] = run.dt (the FMU's default 0.01 s is informative)
       # k_T, k_Q of the engine's own rotor at these numerics (prescribed hover at 6000 rpm:
-      # CT 0.0777 isolated, about 3 % less in the quadrotor; CQ 0.0041 at rho 1.225):
+      # CT 0.077 isolated, about 3 % less in the quadrotor; CQ 0.0041 at rho 1.225):
       # T = k_T rpm^2, Q = k_Q rpm^2
       parameters: {arm_length: 0.225, k_T: 8.47e-8, k_Q: 1.11e-9, rpm_min: 1000.0,
                    rpm_max: 9000.0}

@@ -16,12 +16,13 @@
 # revolution), its loads held in between.
 #
 # Aero numerics (reduced fidelity, chosen from prescribed-hover probes at 6000 rpm, 10
-# revolutions, docs/multirotor.md "Numerics"): 8 blade elements, 10 steps per revolution, 3
-# particles per node and step with cores sigma = 0.035 m (overlap 1.4 of the tip's particle
-# spacing; FLOWUnsteady's rule sigma = 2.125 * 2 pi R / 30 = 0.053 m over-predicts CT by 19 %
-# at this step), Euler steps, no particles for circulation changes below 0.5 % of the blades'
-# (min_gamma), the wake kept in a body box reaching 0.31 m (2.6 R) below the rotors. One
-# isolated rotor at these numerics: CT 0.0777 (+8 % on the experiment's 0.072).
+# revolutions, docs/multirotor.md "Numerics"): 8 blade elements, 10 steps per revolution, 1
+# particle per node and step with cores sigma = 0.035 m (FLOWUnsteady's rule, 2.125 * 2 pi R /
+# (10 p), over-predicts CT by 19 % at p = 3 and more with fewer particles: a fat core cuts the
+# tip vortex's downwash), Euler steps, no particles for circulation changes below 0.5 % of the
+# blades' (min_gamma), the wake kept in a body box reaching 0.31 m (2.6 R) below the rotors.
+# One isolated rotor at these numerics: CT 0.0770 (+7 % on the experiment's 0.072; 0.0777
+# with 3 particles per step, for 2.5 x the particles).
 # Higher fidelity: --set plugins.aero.period=1 (20 steps per revolution) with
 # engine.wake.sigma=0.0175 and engine.vpm.integrator=rk3 (about 8x the cost).
 #
@@ -36,7 +37,7 @@ engine:
   vehicle: {include: vehicles/quadrotor.yaml}
   particles_every: 200          # [engine steps] aero/particles in the MCAP every 0.2 s
   wake:
-    p_per_step: 3
+    p_per_step: 1
     sigma: 0.035
     min_gamma: 0.002            # [m^2/s] 0.5 % of the blade circulation: no particles for
                                 # the unsteady shedding of a rotor in steady flight
@@ -109,7 +110,7 @@ plugins:
       fmi_version: 2
       step: 0.0005                  # [s] = run.dt (the FMU's default 0.01 s is informative)
       # k_T, k_Q of the engine's own rotor at these numerics (prescribed hover at 6000 rpm:
-      # CT 0.0777 isolated, about 3 % less in the quadrotor; CQ 0.0041 at rho 1.225):
+      # CT 0.077 isolated, about 3 % less in the quadrotor; CQ 0.0041 at rho 1.225):
       # T = k_T rpm^2, Q = k_Q rpm^2
       parameters: {arm_length: 0.225, k_T: 8.47e-8, k_Q: 1.11e-9, rpm_min: 1000.0,
                    rpm_max: 9000.0}
