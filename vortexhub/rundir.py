@@ -40,7 +40,9 @@ class RunResult:
 
     @property
     def exit_code(self) -> int:
-        """0 for OK, WARNING and TERMINATE; 1 for FAILED."""
+        """0 for OK, WARNING and TERMINATE; 1 for FAILED; 143 (128 + 15) after SIGTERM."""
+        if self.report.reason == "terminated by SIGTERM":
+            return 143
         return 1 if self.report.status >= Status.FAILED else 0
 
     @property
@@ -134,7 +136,7 @@ class RunLog:
     """``run.log`` in the run folder: warnings and errors of the plugins while it is open."""
 
     def __init__(self, run_dir: Path):
-        self.handler = logging.FileHandler(run_dir / "run.log", encoding="utf-8", delay=True)
+        self.handler = logging.FileHandler(run_dir / "run.log", encoding="utf-8")
         self.handler.setFormatter(
             logging.Formatter("%(asctime)s %(levelname)s %(name)s: %(message)s"))
         self.log = logging.getLogger("vortexhub")

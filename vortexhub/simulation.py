@@ -22,7 +22,13 @@ What a run does, in order::
              finalize every plugin (reverse order); summary.json
 
 A ``KeyboardInterrupt`` during :meth:`Simulation.run` still finalizes every plugin and writes
-``summary.json`` with status ``FAILED`` and reason ``interrupted``. The CLI's ``vortexhub run``
+``summary.json`` with status ``FAILED`` and reason ``interrupted``; SIGTERM (``kill``,
+``timeout``, batch schedulers) does the same with reason ``terminated by SIGTERM`` (exit code
+143). ``run.log`` exists from the start. A plugin call past its deadline ends the run FAILED
+naming plugin, method and tick; one stuck in native code past the deadline and the grace gets
+a FAILED ``summary.json`` and a closed log from the watchdog, which then ends the process
+(exit 1). A write failure (disk full, permissions) ends the run FAILED; ``summary.json`` is
+written through a temporary file and a rename, never truncated. The CLI's ``vortexhub run``
 is ``Simulation(...).run(progress)``.
 """
 
@@ -30,6 +36,9 @@ from __future__ import annotations
 
 import datetime as _dt
 import logging
+import os
+import signal
+import threading
 import time
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
@@ -37,7 +46,7 @@ from typing import Any
 
 import numpy as np
 
-from vortexhub.core.bus import Bus, BusBuildError, Connection, Plugin, RunReport, Signal
+from vortexhub.core.bus import Bus, BusBuildError, Connection, Plugin, RunReport, Signal, Status
 from vortexhub.core.bus.checkpoint import load_checkpoint, save_checkpoint
 from vortexhub.core.config import ConfigError, ConfigProblem, Scenario, load_scenario
 from vortexhub.core.config.warnings import scenario_warnings
@@ -56,6 +65,11 @@ __all__ = ["CHECKPOINT_FILE", "Simulation", "build_bus"]
 
 Progress = Callable[[int, int, Mapping[str, np.ndarray]], None]
 CHECKPOINT_FILE = "checkpoint.pkl"
+SIGTERM_REASON = "terminated by SIGTERM"
+
+
+class _Terminated(BaseException):  # noqa: N818 - like KeyboardInterrupt, not an Exception
+    """Raised by the SIGTERM handler: unwinds the tick loop as Ctrl-C does."""
 
 
 def build_bus(scenario: Scenario, run_dir: Path | None = None) -> Bus:
@@ -83,7 +97,8 @@ def build_bus(scenario: Scenario, run_dir: Path | None = None) -> Bus:
               periods={n: e.period for n, e in scenario.plugins.items() if e.period},
               on_error={n: e.on_error for n, e in scenario.plugins.items()},
               run_dir=run_dir, case=scenario.case,
-              resources={RUN_CONFIG.name: scenario.resolved()})
+              resources={RUN_CONFIG.name: scenario.resolved()},
+              deadlines={n: e.deadline_s for n, e in scenario.plugins.items()})
     try:
         bus.build()
     except BusBuildError as exc:
@@ -215,6 +230,10 @@ class Simulation:
                                     force=self.force)
         self.bus.run_dir = self.run_dir
         self._log = RunLog(self.run_dir)
+        logging.getLogger("vortexhub").info("run started: case %s, %d steps of %g s, plugins "
+                                            "%s", self.scenario.case, self.bus.steps, self.dt,
+                                            ", ".join(self.bus.plugins))
+        self.bus.watchdog.on_stuck = self._stuck
         for line in scenario_warnings(self.scenario):
             logging.getLogger("vortexhub").warning("%s", line)
         self.bus.start()
@@ -248,6 +267,7 @@ class Simulation:
         """Run to the end and :meth:`finish`; ``progress(tick, t_ns, values)`` after each tick."""
         self._check_open()
         try:
+            self._catch_sigterm()
             self.start()
             while not self.bus.done:
                 self.step()
@@ -256,7 +276,52 @@ class Simulation:
                     progress(k, k * self.bus.dt_ns, self.bus.values)
         except KeyboardInterrupt:  # Ctrl-C: still summarise and finalize, report FAILED
             self.bus.interrupt()
+        except _Terminated:  # SIGTERM: the same, with its own reason (exit code 143)
+            self.bus.interrupt(SIGTERM_REASON)
+        finally:
+            self._restore_sigterm()
         return self.finish()
+
+    def _catch_sigterm(self) -> None:
+        """SIGTERM raises :class:`_Terminated` in the main thread while the run is going."""
+        if threading.current_thread() is not threading.main_thread():
+            return
+
+        def handler(signum, frame):
+            raise _Terminated()
+
+        self._old_sigterm = signal.signal(signal.SIGTERM, handler)
+
+    def _restore_sigterm(self) -> None:
+        if getattr(self, "_old_sigterm", None) is not None:
+            signal.signal(signal.SIGTERM, self._old_sigterm)
+            self._old_sigterm = None
+
+    def _stuck(self, plugin: str, method: str, tick: int, seconds: float) -> None:
+        """The watchdog's last resort (a native hang): FAILED summary, log closed, exit 1."""
+        reason = (f"failed: plugin '{plugin}' did not return from {method} at tick {tick} "
+                  f"within {seconds:g} s (deadline and grace; a hang in native code)")
+        logging.getLogger("vortexhub").error("%s", reason)
+        bus = self.bus
+        bus.status[plugin], bus.messages[plugin] = Status.FAILED, reason[len("failed: "):]
+        bus.interrupt(reason)
+        report = bus._report(time.perf_counter() - self._wall0, reason)
+        figures, failures = collect_figures(bus)
+        summary = summary_of(self.scenario, report, figures, failures, self.run_dir,
+                             self._started)
+        for name, p in bus.plugins.items():  # the observers (the log) are not running now
+            if bus.specs[name].role.value == "observer" and name in bus._set_up:
+                try:
+                    p.on_summary(summary)
+                    p.finalize(reason)
+                except Exception:  # noqa: BLE001, S110 - the summary matters more
+                    pass
+        try:
+            write_summary(self.run_dir, summary)
+        finally:
+            if self._log is not None:
+                self._log.close()
+            os._exit(1)
 
     def save_checkpoint(self, path: str | Path | None = None) -> Path:
         """Write the run's state between ticks (default ``<run folder>/checkpoint.pkl``)."""
@@ -289,8 +354,16 @@ class Simulation:
             report = self.bus.close(self._wall0, before_finalize)
             summary = summary_of(self.scenario, report, collected["figures"],
                                  collected["failures"], self.run_dir, self._started)
-            write_summary(self.run_dir, summary)
+            try:
+                write_summary(self.run_dir, summary)
+            except OSError as exc:  # disk full, permissions: said, and the run is FAILED
+                why = (f"summary.json not written in {self.run_dir}: "
+                       f"{exc.strerror or exc}")
+                logging.getLogger("vortexhub").error("%s", why)
+                report.status = Status.FAILED
+                summary.update(status="FAILED", errors=[*summary["errors"], why])
         finally:
+            self._restore_sigterm()
             self._log.close()
         self.result = RunResult(self.run_dir, report, summary)
         return self.result

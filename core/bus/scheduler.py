@@ -25,7 +25,7 @@ Master algorithm (base step dt, ticks k = 0 .. K, t_k = k dt, integer nanosecond
             p.do_step(t_k, period(p) dt)
         push the values of tick k into the delay lines
     before_finalize(report)                   # runner: summary() of all, on_summary(summary)
-    for p in reversed(all plugins that were set up): p.finalize(reason)   # always
+    for p in reversed(participants set up), then reversed(observers): p.finalize  # always
 
 Failure policy::
 
@@ -38,13 +38,15 @@ Failure policy::
     KeyboardInterrupt: the run stops, is summarised and finalized, and is reported FAILED
     Terminate(msg) raised, or Status.TERMINATE returned by do_step: the plugin is TERMINATE; if
         asked in do_step the tick completes and the outputs at t_{k+1} are observed, then stop
-    finalize always runs, in reverse order, for every plugin whose setup was called; an
+    finalize always runs (participants, then observers: the log's status is the run's),
+    in reverse order, for every plugin whose setup was called; an
         exception there is recorded (FAILED) and does not stop the other finalizers
     run() returns a RunReport; it never raises for a plugin's failure
 """
 
 from __future__ import annotations
 
+import errno
 import logging
 import time
 from collections import deque
@@ -62,6 +64,7 @@ from vortexhub.core.bus.checkpoint import (
     restore_plugins,
     unsupported,
 )
+from vortexhub.core.bus.deadline import DeadlineExceeded, Watchdog
 from vortexhub.core.bus.graph import Connection, Wiring, resolve
 from vortexhub.core.bus.plugin import Observer, Plugin, PluginSpec, Role, SetupContext, Snapshot
 from vortexhub.core.bus.report import PluginReport, RunReport
@@ -71,6 +74,7 @@ from vortexhub.core.bus.status import BusBuildError, PluginError, Status, Termin
 
 HEALTH_PREFIX = "bus/health/"
 ON_ERROR = ("abort", "disable", "ignore")
+_TIMED = ("set_inputs", "get_outputs", "do_step", "observe")  # the per-tick calls: deadlines
 
 
 class Bus:
@@ -96,6 +100,11 @@ class Bus:
         Case name.
     record_trace : bool
         Record every (plugin, method, tick) call in the report (tests).
+    deadlines : Mapping, optional
+        Per plugin name: longest call [s] (``core.bus.deadline``); past it the run is FAILED.
+    on_stuck : callable, optional
+        ``on_stuck(plugin, method, tick, seconds)``: a call still running after its deadline
+        and the grace (a native hang; ``core.bus.deadline.Watchdog``).
     """
 
     def __init__(self, plugins: list[Plugin], dt_ns: int, steps: int,
@@ -103,7 +112,8 @@ class Bus:
                  periods: Mapping[str, int] | None = None,
                  on_error: Mapping[str, str] | None = None,
                  run_dir: Path | None = None, case: str = "", record_trace: bool = False,
-                 resources: Mapping[str, Any] | None = None):
+                 resources: Mapping[str, Any] | None = None,
+                 deadlines: Mapping[str, float | None] | None = None, on_stuck=None):
         names = [p.name for p in plugins]
         dupes = sorted({n for n in names if names.count(n) > 1})
         if dupes:
@@ -134,6 +144,8 @@ class Bus:
         self._stop: str | None = None
         self._abort = False
         self._interrupted = False
+        self._nonfinite: set[str] = set()
+        self.watchdog = Watchdog(deadlines or {}, on_stuck)
 
     # ------------------------------------------------------------------ build
     def build(self) -> Wiring:
@@ -311,8 +323,14 @@ class Bus:
             self.step(outputs_only=True)
 
     def finalize(self, reason: str) -> None:
-        """finalize() every plugin that was set up, in reverse order; errors are recorded."""
-        for name in reversed(self._set_up):
+        """finalize() every plugin that was set up, in reverse order, participants before
+        observers; errors are recorded. Where a participant's finalize failed, the observers
+        see the last tick's health again first (the log's final status is the run's)."""
+        before = dict(self.status)
+        obs = [n for n in self._set_up if self.specs[n].role == Role.OBSERVER]
+        for name in [*reversed([n for n in self._set_up if n not in obs]), *reversed(obs)]:
+            if name == (obs[-1] if obs else None) and self.status != before and self.tick:
+                self._observe(self.tick - 1, (self.tick - 1) * self.dt_ns)
             try:
                 self._trace(name, "finalize", self.tick)
                 self.plugins[name].finalize(reason)
@@ -323,9 +341,9 @@ class Bus:
                 first = self.messages.get(name, "") if self.status.get(name) == Status.FAILED \
                     else ""
                 self.status[name] = Status.FAILED
-                # the root cause stays first: a finalize error after a failure is appended
-                self.messages[name] = f"{first}; then {err}" if first else str(err)
+                self.messages[name] = f"{first}; then {err}" if first else str(err)  # cause 1st
         self._set_up = []
+        self.watchdog.close()
 
     # ------------------------------------------------------------------ checkpoints
     def checkpoint_problems(self) -> list[str]:
@@ -423,7 +441,14 @@ class Bus:
             for key, value in outs.items():
                 if key not in declared:
                     raise KeyError(f"output '{key}' is not declared in spec()")
-                self.values[key] = _frozen(np.array(declared[key].coerce(value)))
+                arr = np.array(declared[key].coerce(value))
+                if key not in self._nonfinite and arr.dtype.kind in "fc" \
+                        and not np.isfinite(arr).all():
+                    self._nonfinite.add(key)  # warned once per signal; logged as such
+                    logging.getLogger(f"vortexhub.{name}").warning(
+                        "plugin '%s': output '%s' is NaN or infinite at tick %d (t = %.6g s)",
+                        name, key, k, k * self.dt_ns / 1e9)
+                self.values[key] = _frozen(arr)
         except Exception as exc:
             self._fail(name, "get_outputs", k, exc)
 
@@ -447,10 +472,20 @@ class Bus:
     def _call(self, name: str, method: str, k: int, fn, *args):
         self._trace(name, method, k)
         try:
-            return fn(*args)
+            if method in _TIMED:
+                self.watchdog.arm(name, method, k)
+            try:
+                return fn(*args)
+            finally:
+                self.watchdog.disarm()
         except Terminate as exc:
             self._terminate(name, str(exc), Status.TERMINATE)
         except Exception as exc:
+            self.watchdog.disarm()
+            if isinstance(exc, DeadlineExceeded):
+                exc = DeadlineExceeded(f"no return within its deadline of "
+                                       f"{self.watchdog.deadlines[name]:g} s "
+                                       f"(plugins.{name}.deadline_s)")
             self._fail(name, method, k, exc)
         return None
 
@@ -469,6 +504,8 @@ class Bus:
         self.errors.append(err)
         self.messages[name] = str(err)
         policy = self._on_error[name]
+        if isinstance(exc, DeadlineExceeded) or _write_error(exc):
+            policy = "abort"  # a hung plugin, or a file that cannot be written: never ignored
         if policy == "abort":
             self.status[name] = Status.FAILED
             self._stop = f"failed: {err}"
@@ -497,6 +534,12 @@ class Bus:
         steps = max(min(self.tick - 1, self.steps), 0)
         return RunReport(status, steps, steps * self.dt_ns, wall_s, reason, plugins,
                          list(self.errors), list(self.trace))
+
+
+def _write_error(exc: BaseException) -> bool:
+    """Whether ``exc`` is a file-system write failure (disk full, quota, read-only, denied)."""
+    return isinstance(exc, OSError) and exc.errno in (
+        errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM, errno.EFBIG)
 
 
 def _frozen(arr: np.ndarray) -> np.ndarray:

@@ -46,6 +46,7 @@ from vortexhub.core.config.model import PluginEntry, Scenario
 from vortexhub.core.config.overrides import apply_overrides
 from vortexhub.core.config.plugins import installed_plugins, is_observer, try_load_plugin_class
 from vortexhub.core.config.scenario import (
+    DEADLINES_S,
     MAX_NAME,
     PluginSettings,
     ScenarioSettings,
@@ -124,12 +125,13 @@ def _validate_block(model: type[BaseModel], data: Any, prefix: tuple, file: str,
                                                                 origin_of, data)
 
 
-_TUNING = {"period", "on_error", "enabled"}
+_TUNING = {"period", "on_error", "enabled", "deadline_s"}
 
 
 def _engine_tuning(raw: dict) -> Any:
-    """``plugins.aero`` next to an ``engine:`` block: a dict of period/on_error/enabled to apply
-    to the engine plugin, ``None`` if absent, or the raw entry if it says more than that."""
+    """``plugins.aero`` next to an ``engine:`` block: a dict of period/on_error/enabled/
+    deadline_s to apply to the engine plugin, ``None`` if absent, or the raw entry if it says
+    more than that."""
     plugins = raw.get("plugins")
     if raw.get("engine") is None or not isinstance(plugins, dict):
         return None
@@ -259,8 +261,8 @@ def load_scenario(source: str | Path | Mapping, overrides: Sequence[str] = (), *
         where = ("plugins", ENGINE_PLUGIN[0])
         problems.append(ConfigProblem(origin_of(where) or file, format_path(where),
                                       f"'{ENGINE_PLUGIN[0]}' is the plugin made from the engine "
-                                      "block; only period, on_error and enabled may be set "
-                                      "here (rename this plugin otherwise)"))
+                                      "block; only period, on_error, deadline_s and enabled "
+                                      "may be set here (rename this plugin otherwise)"))
 
     entries: dict[str, PluginEntry] = {}
     disabled: list[str] = []
@@ -311,7 +313,9 @@ def load_scenario(source: str | Path | Mapping, overrides: Sequence[str] = (), *
         on_error = settings.on_error or ("disable" if role == "observer" else "abort")
         entries[name] = PluginEntry(name=name, use=settings.use, cls=cls, config=config,
                                     period=settings.period, on_error=on_error, role=role,
-                                    key_path=format_path(prefix))
+                                    key_path=format_path(prefix),
+                                    deadline_s=settings.deadline_s or DEADLINES_S.get(
+                                        settings.use, DEADLINES_S["default"]))
     if problems or top is None:
         raise ConfigError(list(dict.fromkeys(problems)))  # same problem seen twice: once
     return Scenario(

@@ -57,11 +57,12 @@ class PluginEntry:
     on_error: str
     role: str
     key_path: str
+    deadline_s: float | None = None  # per-tick call deadline [s] (PluginSettings.deadline_s)
 
     def resolved(self) -> dict:
         """JSON-ready entry with every default filled in."""
         return {"use": self.use, "period": self.period, "on_error": self.on_error,
-                "enabled": True, "config": _dump(self.config)}
+                "deadline_s": self.deadline_s, "enabled": True, "config": _dump(self.config)}
 
 
 @dataclass

@@ -176,6 +176,13 @@ class RunSettings(StrictModel):
         return round(self.dt * 1e9)
 
 
+#: Default per-tick call deadline by ``use`` [s]: far above a healthy call, so that only a hang
+#: reaches it (the engine's first step compiles its kernels; a VPM step with 10^6 particles
+#: takes minutes on a laptop core).
+DEADLINES_S = {"engine": 3600.0, "jsbsim": 120.0, "fmu": 120.0, "prescribed": 60.0,
+               "mcap": 600.0, "vtk": 1200.0, "remote": 600.0, "default": 600.0}
+
+
 class PluginSettings(StrictModel):
     """One entry of ``plugins:``.
 
@@ -191,6 +198,10 @@ class PluginSettings(StrictModel):
         What an exception does; default by role: participants ``abort``, observers ``disable``.
     enabled : bool
         ``false`` leaves the plugin out of the run.
+    deadline_s : float, optional
+        Longest per-tick call (``set_inputs``, ``get_outputs``, ``do_step``, ``observe``) [s];
+        past it the run ends FAILED naming the plugin, the method and the tick. Default by
+        kind: :data:`DEADLINES_S` (``default`` for a plugin it does not name).
     config : dict
         The plugin's own settings, validated by its ``Config`` model.
     """
@@ -198,6 +209,7 @@ class PluginSettings(StrictModel):
     use: str | None = None
     period: int | None = Field(None, ge=1)
     on_error: OnError | None = None
+    deadline_s: float | None = Field(None, gt=0.0, le=7 * 86400.0, allow_inf_nan=False)
     enabled: bool = True
     config: dict[str, Any] = Field(default_factory=dict)
 

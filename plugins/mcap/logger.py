@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import fnmatch
 import json
+import logging
 from collections.abc import Mapping
 from dataclasses import dataclass
 from datetime import UTC, datetime
@@ -50,6 +51,7 @@ from vortexhub.core.config.base import StrictModel
 from vortexhub.core.config.paths import RunPath, resolve_in_run
 from vortexhub.core.signals import RUN_CONFIG
 from vortexhub.plugins.mcap.foxglove import SCHEMAS
+from vortexhub.plugins.mcap.guard import DataGuard
 from vortexhub.plugins.mcap.lines import VehicleLines
 from vortexhub.plugins.mcap.pose import PoseSource
 
@@ -121,6 +123,7 @@ class McapLogger(Observer):
         self._last_lines: np.ndarray | None = None
         self._vlines: VehicleLines | None = None
         self._scenario_written = False
+        self._guard = DataGuard(logging.getLogger(f"vortexhub.{name}"))
 
     def spec(self) -> PluginSpec:
         return PluginSpec(role=Role.OBSERVER, observe_all=True,
@@ -251,27 +254,14 @@ class McapLogger(Observer):
             v = values.get(ch.name)
             if v is None:
                 continue
-            if ch.kind == "particles":
-                if _same(v, self._last_cloud):
-                    continue  # the field the engine holds between publications
-                self._last_cloud = v
-                w.write_json(ch.cid, t, codec.point_cloud(t, v))
-            elif ch.kind == "lines" and self._vlines is not None:
-                if k % self.config.geometry_every:
-                    continue  # placed by /tf: only at ticks that write one
-                pose = self._pose.pose(values, t)
-                msg = None if pose is None else self._vlines.update(t, v, *pose)
-                if msg is not None:  # static geometry once, the moving parts when they move
-                    w.write_json(ch.cid, t, msg)
-            elif ch.kind == "lines":
-                if _same(v, self._last_lines):
-                    continue  # latched: the viewer keeps the entity (lifetime 0) until it moves
-                self._last_lines = v
-                w.write_json(ch.cid, t, codec.scene_lines(t, v))
-            else:
-                w.write(ch.cid, t, ch.encode(v))
+            try:
+                self._write_channel(ch, k, t, v, values)
+            except OSError:
+                raise  # the file cannot be written: not data (the bus fails the run)
+            except Exception as exc:  # noqa: BLE001 - bad data never disables the logger
+                self._guard.failed(ch.name, k, exc)
         if self._tf_cid is not None and not repeat and k % self.config.geometry_every == 0:
-            pose = self._pose.pose(values, t)
+            pose = self._guard.finite_pose(self._pose.origin, k, self._pose.pose(values, t))
             if pose is not None:
                 w.write_json(self._tf_cid, t, codec.frame_transform(t, *pose))
         for plugin, st in snap.health.items():
@@ -285,6 +275,33 @@ class McapLogger(Observer):
             self._ticks_seen += 1
             if self.config.flush_every and self._ticks_seen % self.config.flush_every == 0:
                 w.flush()
+
+    def _write_channel(self, ch: _Channel, k: int, t: int, v: np.ndarray,
+                       values: Mapping[str, np.ndarray]) -> None:
+        """One channel's message at tick ``k`` (viewer messages without non-finite parts)."""
+        w = self._w
+        if ch.kind == "particles":
+            v = self._guard.finite_rows(ch.name, k, v, 7)
+            if _same(v, self._last_cloud):
+                return  # the field the engine holds between publications
+            self._last_cloud = v
+            w.write_json(ch.cid, t, codec.point_cloud(t, v))
+        elif ch.kind == "lines" and self._vlines is not None:
+            if k % self.config.geometry_every:
+                return  # placed by /tf: only at ticks that write one
+            v = self._guard.finite_rows(ch.name, k, v, 6)
+            pose = self._guard.finite_pose(self._pose.origin, k, self._pose.pose(values, t))
+            msg = None if pose is None else self._vlines.update(t, v, *pose)
+            if msg is not None:  # static geometry once, the moving parts when they move
+                w.write_json(ch.cid, t, msg)
+        elif ch.kind == "lines":
+            v = self._guard.finite_rows(ch.name, k, v, 6)
+            if _same(v, self._last_lines):
+                return  # latched: the viewer keeps the entity (lifetime 0) until it moves
+            self._last_lines = v
+            w.write_json(ch.cid, t, codec.scene_lines(t, v))
+        else:
+            w.write(ch.cid, t, ch.encode(v))
 
     # ------------------------------------------------------------------ end of run
     def on_summary(self, summary: Mapping[str, Any]) -> None:
@@ -312,6 +329,7 @@ class McapLogger(Observer):
                 "t_last_s": repr(self._last_t_ns / 1e9),
                 "health": json.dumps({p: Status(s).name for p, s in self._health.items()}),
                 "events": json.dumps(self._events),
+                **{k: json.dumps(v) for k, v in self._guard.metadata().items()},
                 "finalized_utc": datetime.now(UTC).isoformat(timespec="seconds")})
             if self._summary is not None and self._summary.get("config") is not None:
                 self._write_scenario(self._summary["config"])

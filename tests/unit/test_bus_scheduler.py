@@ -176,7 +176,8 @@ def test_failing_participant_ends_the_run_failed_and_every_finalize_runs():
     assert (err.plugin, err.method, err.tick) == ("src", "get_outputs", 2)
     assert "plugin 'src' failed in get_outputs at tick 2" in report.plugins["src"].message
     finals = [c[0] for c in report.trace if c[1] == "finalize"]
-    assert finals == ["watch", "g", "src"]  # all of them, in reverse order
+    # all of them, in reverse order, participants before observers (the log closes last)
+    assert finals == ["g", "src", "watch"]
     assert src.finalized.startswith("failed")
     # the observer saw the failing tick with the failure in the health signal
     assert int(watch.seen[-1][1]["bus/health/src"]) == int(Status.FAILED)

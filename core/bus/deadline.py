@@ -1,0 +1,131 @@
+"""Per-plugin call deadlines: a hung plugin ends the run FAILED, naming plugin, method and tick.
+
+The bus arms a :class:`Watchdog` around every per-tick plugin call (``set_inputs``,
+``get_outputs``, ``do_step``, ``observe``; not ``setup``, which may compile kernels) whose
+plugin has a deadline [s]. One daemon thread waits for the armed call's deadline:
+
+1. at the deadline, if the call has not returned, it raises :class:`DeadlineExceeded` in the
+   thread that made the call (``PyThreadState_SetAsyncExc``): Python code stops at its next
+   bytecode, the bus records ``PluginError(plugin, method, tick)`` and ends the run FAILED
+   (whatever the plugin's ``on_error``), summarised and finalized as after any failure;
+2. native code (a C extension, a compiled loop, an FMU) does not run bytecode and so cannot be
+   interrupted this way: if the call still has not returned a grace later (the deadline,
+   between 1 and ``grace_s`` = 10 s), the watchdog calls ``on_stuck(plugin, method, tick,
+   seconds)`` from its own thread (the runner writes a FAILED ``summary.json`` naming the
+   plugin, closes the log and ends the process).
+
+A call that returns disarms the watchdog under a lock and clears an exception raised but not
+yet delivered, so a plugin that returns just at its deadline is never hit after it returned.
+Cost: one lock and two attribute writes per call; nothing runs while no call is armed.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import threading
+import time
+from collections.abc import Callable, Mapping
+
+__all__ = ["DeadlineExceeded", "Watchdog"]
+
+Stuck = Callable[[str, str, int, float], None]
+
+
+class DeadlineExceeded(Exception):  # noqa: N818 - named for what happened
+    """A plugin call ran past its deadline (raised in the caller's thread by the watchdog)."""
+
+
+def _async_raise(ident: int, exc: type[BaseException] | None) -> None:
+    ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(ident),
+                                               ctypes.py_object(exc) if exc else None)
+
+
+class Watchdog:
+    """Arms a deadline per plugin call (see the module docstring).
+
+    Parameters
+    ----------
+    deadlines : Mapping[str, float]
+        Plugin name -> longest call [s]; a plugin not named (or None) has no deadline.
+    on_stuck : callable, optional
+        ``on_stuck(plugin, method, tick, seconds)`` when a call has not returned ``grace_s``
+        after its deadline (native hang). Without it the watchdog only raises.
+    grace_s : float
+        Longest wait after the deadline before ``on_stuck`` [s]; the wait is the deadline
+        itself, between 1 s and this (Python code answers within milliseconds).
+    """
+
+    def __init__(self, deadlines: Mapping[str, float | None], on_stuck: Stuck | None = None,
+                 grace_s: float = 10.0):
+        self.deadlines = {k: float(v) for k, v in deadlines.items() if v}
+        self.on_stuck = on_stuck
+        self.grace_s = float(grace_s)
+        self._lock = threading.Condition()
+        self._armed: tuple | None = None  # (token, plugin, method, tick, ident, t_end)
+        self._fired = False
+        self._token = 0
+        self._thread: threading.Thread | None = None
+        self._closed = False
+
+    def __bool__(self) -> bool:
+        return bool(self.deadlines)
+
+    def arm(self, plugin: str, method: str, tick: int) -> None:
+        """Start the clock of one call of ``plugin`` (no-op if it has no deadline)."""
+        limit = self.deadlines.get(plugin)
+        if limit is None:
+            return
+        with self._lock:
+            self._token += 1
+            self._armed = (self._token, plugin, method, tick, threading.get_ident(),
+                           time.monotonic() + limit)
+            self._fired = False
+            if self._thread is None:
+                self._thread = threading.Thread(target=self._watch, name="vortexhub-deadline",
+                                                daemon=True)
+                self._thread.start()
+            self._lock.notify()
+
+    def disarm(self) -> bool:
+        """Stop the clock (idempotent); True if the deadline had fired for this call."""
+        with self._lock:
+            armed, fired = self._armed, self._fired
+            self._armed, self._fired = None, False
+            if armed is not None and fired:
+                _async_raise(armed[4], None)  # an exception not yet delivered: cleared
+            return armed is not None and fired
+
+    def close(self) -> None:
+        """End the watchdog thread."""
+        with self._lock:
+            self._closed, self._armed = True, None
+            self._lock.notify()
+
+    def _grace(self, plugin: str) -> float:
+        return min(self.grace_s, max(1.0, self.deadlines[plugin]))
+
+    def _watch(self) -> None:
+        with self._lock:
+            while not self._closed:
+                if self._armed is None:
+                    self._lock.wait()
+                    continue
+                token, plugin, method, tick, ident, t_end = self._armed
+                wait = t_end - time.monotonic()
+                if wait > 0:
+                    self._lock.wait(wait)
+                    continue
+                if not self._fired:
+                    self._fired = True
+                    _async_raise(ident, DeadlineExceeded)
+                    self._armed = (token, plugin, method, tick, ident,
+                                   t_end + self._grace(plugin))
+                    continue
+                self._armed = None  # still inside the call after the grace: native hang
+                seconds = self.deadlines[plugin] + self._grace(plugin)
+                if self.on_stuck is not None:
+                    self._lock.release()
+                    try:
+                        self.on_stuck(plugin, method, tick, seconds)
+                    finally:
+                        self._lock.acquire()
