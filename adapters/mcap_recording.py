@@ -299,7 +299,8 @@ class Recording:
         return float(sig.t[i]), sig.values[i]
 
 
-def open(path: str | Path, validate_crcs: bool = True) -> Recording:  # noqa: A001
+def open(path: str | Path, validate_crcs: bool = True,  # noqa: A001
+         verify: bool = True) -> Recording:
     """Open a run's MCAP log (complete, or cut short by a killed run).
 
     Parameters
@@ -308,6 +309,15 @@ def open(path: str | Path, validate_crcs: bool = True) -> Recording:  # noqa: A0
         ``run.mcap``, or the run folder holding it.
     validate_crcs : bool
         Check chunk CRCs while reading.
+    verify : bool
+        Check the file's structure first (:func:`vortexhub.adapters.mcap_verify.verify`:
+        every chunk decompressed under its declared size and CRC-checked, the message indexes
+        and the summary against the chunks). The chunk size and ratio limits hold either way.
+
+    Raises
+    ------
+    ReplayError
+        Not a file, not MCAP, or malformed (one line saying where).
     """
     p = Path(path)
     if p.is_dir():
@@ -317,7 +327,14 @@ def open(path: str | Path, validate_crcs: bool = True) -> Recording:  # noqa: A0
     with p.open("rb") as fh:
         if fh.read(8) != _MCAP_MAGIC:
             raise ReplayError(f"{p}: not an MCAP file (bad magic bytes)")
-    return Recording(p, validate_crcs=validate_crcs)
+    from vortexhub.adapters.mcap_verify import McapCorrupt
+    from vortexhub.adapters.mcap_verify import verify as check
+
+    try:
+        check(p, deep=verify)
+    except McapCorrupt as exc:
+        raise ReplayError(f"malformed MCAP file: {exc}") from None
+    return Recording(p, validate_crcs=validate_crcs and verify)
 
 
 def _maybe_json(text: str) -> Any:

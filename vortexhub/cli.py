@@ -312,6 +312,9 @@ def replay(
     port: Annotated[int, typer.Option(help="--serve: TCP port (0: any free one).")] = 8765,
     speed: Annotated[float, typer.Option(help="--serve: playback speed (0: unpaced).")] = 1.0,
     wait: Annotated[float, typer.Option(help="--serve: wait [s] for a client first.")] = 0.0,
+    verify: Annotated[bool, typer.Option("--verify/--no-verify", help="Check chunk sizes, "
+                                         "CRCs and indexes first (size limits hold always).")]
+        = True,
 ) -> None:
     """Print a run log's summary and channels; export signals to CSV, PNG and VTK."""
     if serve:
@@ -327,7 +330,7 @@ def replay(
     from vortexhub.replay import replay_command
 
     code = replay_command(file, csv=_split(csv), plot=_split(plot), vtk=times, start=start,
-                          end=end, out=out)
+                          end=end, out=out, verify=verify)
     raise typer.Exit(int(code or 0))
 
 

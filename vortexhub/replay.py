@@ -150,7 +150,7 @@ def print_overview(rec: Recording, console: Any) -> None:
 def export(path: str | Path, csv: list[str] | None = None, plot: list[str] | None = None,
            vtk: list[float] | None = None, start: float | None = None,
            end: float | None = None, out: Path | None = None,
-           console: Any = None) -> dict[str, list[Path]]:
+           console: Any = None, verify: bool = True) -> dict[str, list[Path]]:
     """Print the summary and channels of a log, then export what is asked.
 
     Parameters
@@ -169,6 +169,8 @@ def export(path: str | Path, csv: list[str] | None = None, plot: list[str] | Non
         ``out/plots``, VTK files to ``out/vtk``.
     console : rich.console.Console, optional
         Where to print (default: a new console).
+    verify : bool
+        Check the file's structure, CRCs and indexes first (:func:`open`).
 
     Returns
     -------
@@ -184,7 +186,7 @@ def export(path: str | Path, csv: list[str] | None = None, plot: list[str] | Non
         from rich.console import Console
 
         console = Console()
-    rec = open(path)
+    rec = open(path, verify=verify)
     if start is not None and end is not None and end < start:
         raise ReplayError(f"--end {end} s is before --start {start} s")
     csv_names = rec.match(csv or [], fixed_only=True)
@@ -218,14 +220,16 @@ def export(path: str | Path, csv: list[str] | None = None, plot: list[str] | Non
 def replay_command(path: str | Path, csv: list[str] | None = None,
                    plot: list[str] | None = None, vtk: list[float] | None = None,
                    start: float | None = None, end: float | None = None,
-                   out: Path | None = None, console: Any = None) -> int:
+                   out: Path | None = None, console: Any = None, verify: bool = True) -> int:
     """``vortexhub replay FILE``: :func:`export`, with errors printed; returns the exit code.
 
     Returns
     -------
     int
         0 when everything asked was written; 2 for a bad request (unknown signal, time
-        outside the log, not an MCAP file), with the reason printed.
+        outside the log) or a file that is not a readable run log (not MCAP, malformed,
+        over a limit, records that are not what the logger writes), with one line saying why
+        and no traceback.
     """
     if console is None:
         from rich.console import Console
@@ -233,8 +237,21 @@ def replay_command(path: str | Path, csv: list[str] | None = None,
         console = Console()
     try:
         export(path, csv=csv, plot=plot, vtk=vtk, start=start, end=end, out=out,
-               console=console)
+               console=console, verify=verify)
     except ReplayError as exc:
-        console.print(f"[red]replay:[/red] {exc}", highlight=False)
+        console.print(f"[red]replay:[/red] {_one_line(str(exc))}", highlight=False, soft_wrap=True)
+        return 2
+    except (MemoryError, RecursionError, Exception) as exc:  # noqa: BLE001 - a crafted file
+        why = _one_line(f"{path}: cannot read this log: {type(exc).__name__}: {exc}")
+        console.print(f"[red]replay:[/red] {why}", highlight=False, soft_wrap=True)
         return 2
     return 0
+
+
+def _one_line(text: str, limit: int = 400) -> str:
+    """``text`` on one line, without control characters or console markup, at most
+    ``limit`` characters."""
+    from rich.markup import escape
+
+    flat = "".join(c if c.isprintable() else repr(c)[1:-1] for c in " ".join(text.split()))
+    return escape(flat if len(flat) <= limit else flat[:limit - 3] + "...")
