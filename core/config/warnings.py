@@ -10,7 +10,16 @@
   ``aero/lifting_lines_N``: no ``engine:`` block and no plugin that may publish them);
 - a rotor that turns more than :data:`MAX_ROTOR_STEP_DEG` per engine step at its system's
   rpm at t = 0 (the blade-element inflow, the wake's helix and the trailing particles' spacing
-  degrade: the rotor scenarios use 10°; a typo in ``run.dt`` shows up here).
+  degrade: the rotor scenarios use 10°; a typo in ``run.dt`` shows up here);
+- a wing that travels more than :data:`MAX_CHORDS_PER_STEP` mean chords per engine step at
+  the speed of ``engine.state.v_N`` (or ``reference_speed``) relative to ``freestream_N``
+  (the swept wing uses 1/4; ``dt: 10`` on it is 1000 chords);
+- a surface of more than :data:`MAX_ELEMENTS` lattice elements (``n_span * n_chord``; the
+  dense solve holds 8 n^2 bytes and costs n^3: 2 000 000 spanwise elements is 32 TB);
+- a particle budget (``vpm.max_particles``) whose buffer, at :data:`BYTES_PER_PARTICLE`, would
+  take more than half this machine's memory, and a wake that sheds more particles over the
+  run than the budget (at least ``(n_span + 1) p_per_step`` trailing particles per shedding
+  surface and step, without ``wake.max_length``): the run would stop at the cap.
 
 Which packaged plugins read or publish the particle field is known here by class name (core
 does not import plugins); a plugin from outside ``vortexhub.plugins`` may read or publish
@@ -32,6 +41,13 @@ _RINGS = "vortexhub.plugins.monitors.vortex_rings.VortexRingMonitor"
 _REPLAY = "vortexhub.plugins.replay.player."  # publishes recorded signals
 #: Largest rotor turn per engine step that is not warned about [deg].
 MAX_ROTOR_STEP_DEG = 20.0
+#: Largest travel per engine step that is not warned about [mean chords].
+MAX_CHORDS_PER_STEP = 1.0
+#: Largest lattice of one surface that is not warned about [elements].
+MAX_ELEMENTS = 20_000
+#: Memory per particle of the field with the solver's work arrays [bytes] (the buffer's
+#: 225 B/particle, its doubling and the evaluator's arrays).
+BYTES_PER_PARTICLE = 600
 
 
 def _qualname(cls: type) -> str:
@@ -93,6 +109,68 @@ def scenario_warnings(scenario: Any) -> list[str]:
                            f"no plugin publishes {PARTICLES} or aero/lifting_lines_N (the aero "
                            "engine does: add an engine: block)")
     out += _rotor_step_warnings(scenario)
+    out += _wing_warnings(scenario)
+    return out
+
+
+def _mean_chord(sc: Any) -> float | None:
+    """Mean chord of a surface config [m] (None where the geometry does not say)."""
+    if getattr(sc, "planform", None) is not None:
+        return 0.25 * 3.141592653589793 * float(sc.planform.root_chord)  # elliptic
+    if getattr(sc, "sections", None):
+        return sum(float(s.chord) for s in sc.sections) / len(sc.sections)
+    if getattr(sc, "chord", None) is not None:
+        return float(sc.chord) * (1.0 + float(sc.taper)) / 2.0
+    return None
+
+
+def _memory_bytes() -> int | None:
+    import os
+
+    try:
+        return int(os.sysconf("SC_PHYS_PAGES")) * int(os.sysconf("SC_PAGE_SIZE"))
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - not POSIX
+        return None
+
+
+def _wing_warnings(scenario: Any) -> list[str]:
+    """Step travel, element counts and the particle budget (module docstring)."""
+    engine = scenario.engine
+    vehicle = getattr(engine, "vehicle", None) if engine is not None else None
+    if vehicle is None:
+        return []
+    entry = scenario.plugins.get("engine")
+    dt = float(scenario.run.dt) * (getattr(entry, "period", 1) or 1)
+    rel = [a - b for a, b in zip(engine.state.v_N, engine.freestream_N, strict=True)]
+    speed = max(sum(c * c for c in rel) ** 0.5, float(engine.reference_speed or 0.0))
+    f, out, shed = scenario.file, [], 0
+    for name, sc in vehicle.surfaces.items():
+        key = f"engine.vehicle.surfaces.{name}"
+        chord = _mean_chord(sc)
+        if chord and speed * dt > MAX_CHORDS_PER_STEP * chord:
+            out.append(f"{f}: {key}: travels {speed * dt / chord:.3g} mean chords per step "
+                       f"({speed:g} m/s x dt {dt:g} s, chord {chord:.4g} m); more than "
+                       f"{MAX_CHORDS_PER_STEP:g} makes the wake and the unsteady loads "
+                       "meaningless (the swept wing uses 1/4: check run.dt)")
+        n = int(sc.n_span) * int(sc.n_chord)
+        if n > MAX_ELEMENTS:
+            out.append(f"{f}: {key}: {n:,} lattice elements (n_span x n_chord); the dense "
+                       f"solve holds {8.0 * n * n / 1e9:.3g} GB and grows as n^3 (more than "
+                       f"{MAX_ELEMENTS:,} is far beyond what a wake resolves)")
+        if getattr(sc, "shed_wake", True):
+            shed += (int(sc.n_span) + 1) * int(engine.wake.p_per_step)
+    budget = int(engine.vpm.max_particles)
+    memory = _memory_bytes()
+    if memory and budget * BYTES_PER_PARTICLE > memory / 2:
+        out.append(f"{f}: engine.vpm.max_particles: {budget:,} particles take about "
+                   f"{budget * BYTES_PER_PARTICLE / 1e9:.3g} GB at full size, more than half "
+                   f"this machine's {memory / 1e9:.3g} GB")
+    steps = int(scenario.run.n_steps) // (getattr(entry, "period", 1) or 1)
+    if shed and engine.wake.max_length is None and shed * steps > budget:
+        out.append(f"{f}: engine.vpm.max_particles: the wings shed at least {shed:,} "
+                   f"particles per step, {shed * steps:,} over {steps:,} steps: the run "
+                   f"stops when the field reaches the budget of {budget:,} (raise it, or "
+                   "give wake.max_length)")
     return out
 
 
