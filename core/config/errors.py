@@ -9,6 +9,7 @@ translated into this form by :func:`problems_from_validation_error`, so a typo i
 from __future__ import annotations
 
 import difflib
+import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import get_args, get_origin
@@ -253,8 +254,31 @@ def problems_from_validation_error(
             # the members of a union (float | list) each reject the value: say it once
             message = _merge_expected(previous.message, message)
             problems.pop()
+        parts = _sub_problems(message)
+        if parts:  # a model check that lists several problems, each at its own key
+            for sub, text in parts:
+                path = [*full, *sub]
+                problems.append(ConfigProblem((origin_of(path) if origin_of else None) or where,
+                                              format_path(path), text))
+            continue
         problems.append(ConfigProblem(where, format_path(full), message))
     return problems
+
+
+_SUB = re.compile(r"^([A-Za-z_][\w-]*(?:\.[A-Za-z_][\w-]*|\[\d+\])*): (.+)$")
+
+
+def _sub_problems(message: str) -> list[tuple[list, str]]:
+    """``"inputs.bogus: ...\\n    parameters.kq: ..."`` (a validator's list of problems, one
+    per line, each at a key path below the model) as ``[(["inputs", "bogus"], "..."), ...]``;
+    empty unless every line has that form and there are two or more."""
+    lines = [ln.strip() for ln in message.split("\n") if ln.strip()]
+    found = [_SUB.match(ln) for ln in lines]
+    if len(lines) < 2 or not all(found):
+        return []
+    return [([int(k[1:-1]) if k.startswith("[") else k
+              for k in re.findall(r"[^.\[\]]+|\[\d+\]", m.group(1))], m.group(2))
+            for m in found]
 
 
 def _merge_expected(first: str, second: str) -> str | None:
@@ -268,7 +292,10 @@ def _merge_expected(first: str, second: str) -> str | None:
     head2, sep2, got2 = second.rpartition(" (got ")
     if not (sep1 and sep2 and got1 == got2):
         return None
-    return f"{head1} or {head2.removeprefix('expected ')} (got {got1}"
+    second_kind = head2.removeprefix("expected ")
+    if f"{second_kind}" in head1.removeprefix("expected ").split(" or "):
+        return f"{head1} (got {got1}"  # already said (a union of unions)
+    return f"{head1} or {second_kind} (got {got1}"
 
 
 def _key_path(loc: Sequence, data: object) -> list:

@@ -121,8 +121,52 @@ def _validate_block(model: type[BaseModel], data: Any, prefix: tuple, file: str,
     try:
         return model.model_validate(data, context=context), problems
     except ValidationError as exc:
-        return None, problems + problems_from_validation_error(exc, file, prefix, model,
-                                                                origin_of, data)
+        found = problems_from_validation_error(exc, file, prefix, model, origin_of, data)
+        return None, problems + found + _after_pruning(model, data, exc, found, prefix, file,
+                                                       origin_of, context)
+
+
+def _follows(p: ConfigProblem, removed: set[str]) -> bool:
+    """Whether ``p`` may only follow from the pruning: at or below a removed entry, or above
+    one (its model's check missing the entry)."""
+    return any(p.path == r or p.path.startswith((r + ".", r + "[")) or not p.path
+               or r.startswith((p.path + ".", p.path + "[")) for r in removed)
+
+
+def _after_pruning(model: type[BaseModel], data: Any, exc: ValidationError,
+                   found: list[ConfigProblem], prefix: tuple, file: str, origin_of,
+                   context: dict) -> list[ConfigProblem]:
+    """The model-level problems that field errors hid (pydantic runs a model's checks only
+    when every field is valid): validate again without the entries that failed (a mapping's
+    keys only), and keep the new problems at other keys. All problems at once."""
+    if not isinstance(data, dict):
+        return []
+    pruned, removed = copy.deepcopy(data), set()
+    for error in exc.errors(include_url=False):
+        loc = [p for p in error["loc"] if isinstance(p, str | int)]
+        node = pruned
+        for i, part in enumerate(loc):
+            if not isinstance(node, dict) or part not in node:
+                break
+            if i == len(loc) - 1 or not isinstance(node[part], dict | list):
+                if i >= 1 or model.model_fields.get(part) is None \
+                        or not model.model_fields[part].is_required():
+                    del node[part]
+                    removed.add(format_path([*prefix, *loc[:i + 1]]))
+                break
+            node = node[part]
+    if not removed:
+        return []
+    try:
+        model.model_validate(pruned, context=context)
+    except ValidationError as again:
+        seen = {(p.path, p.message) for p in found}
+        return [p for p in problems_from_validation_error(again, file, prefix, model,
+                                                          origin_of, pruned)
+                if (p.path, p.message) not in seen and not _follows(p, removed)]
+    return []
+
+
 
 
 _TUNING = {"period", "on_error", "enabled", "deadline_s"}

@@ -232,9 +232,12 @@ def test_check_lists_what_the_bus_cannot_carry_in_a_scenario(tmp_path):
       start_values: {{Float64_continuous_output: 1.0}}""")
     with pytest.raises(ConfigError) as info:
         load_scenario(scenario)
-    (problem,) = info.value.problems
-    assert problem.path == "plugins.ball.config"
-    assert problem.message.split("\n    ") == [
+    # each at its own key (the loader splits the config check's lines, issue 18)
+    assert [p.path for p in info.value.problems] == [
+        f"plugins.ball.config.{k}" for k in ("fmi_version", "inputs.String_input",
+                                             "start_values.Float64_continuous_output")]
+    assert [f"{p.path.removeprefix('plugins.ball.config.')}: {p.message}"
+            for p in info.value.problems] == [
         f"fmi_version: 3 but {_path(2, 'Feedthrough')} is an FMI 2.0 FMU (fmi_version chooses "
         "the variant of a shipped FMU; for a .fmu file leave it out or give the file's version)",
         "inputs.String_input: 'String_input' is a String variable, which the bus does not carry "

@@ -99,10 +99,12 @@ def test_wrong_names_reach_the_scenario_loader(tmp_path):
     """))
     with pytest.raises(ConfigError) as info:
         load_scenario(scenario)
-    (problem,) = info.value.problems
-    assert problem.path == "plugins.plant.config"
-    assert "inputs.Force: the FMU has no input 'Force'; its inputs: F" in problem.message
-    assert "outputs.xx: the FMU has no output 'xx' (did you mean 'x'?)" in problem.message
+    # each at its own key (the loader splits the config check's lines, issue 18)
+    force, xx = info.value.problems
+    assert force.path == "plugins.plant.config.inputs.Force"
+    assert force.message.startswith("the FMU has no input 'Force'; its inputs: F")
+    assert xx.path == "plugins.plant.config.outputs.xx"
+    assert xx.message.startswith("the FMU has no output 'xx' (did you mean 'x'?)")
 
 
 def test_spec_from_the_model_description():
