@@ -24,8 +24,10 @@ metadata: ``docs/mcap.md``):
   their ticks).
 
 Failure policy: ``finalize`` always closes the file with its summary section, whatever the
-run's outcome; chunks of ``chunk_size`` bytes (and every ``flush_every`` ticks, if set) go to the
-OS as soon as they are complete, so a killed process leaves every complete chunk readable.
+run's outcome; chunks of ``chunk_size`` bytes (and every ``flush_every`` ticks, if set, and at
+the first tick ``flush_s`` seconds of wall time after the last chunk) go to the OS as soon as
+they are complete, so a killed process leaves every complete chunk readable: at most
+``flush_s`` of wall time (or ``flush_every`` ticks) is lost to a crash, whatever the rate.
 """
 
 from __future__ import annotations
@@ -33,6 +35,7 @@ from __future__ import annotations
 import fnmatch
 import json
 import logging
+import time
 from collections.abc import Mapping
 from dataclasses import dataclass
 from datetime import UTC, datetime
@@ -81,6 +84,8 @@ class McapLogConfig(StrictModel):
     compression: Literal["zstd", "lz4", "none"] = "zstd"
     chunk_size: int = Field(64 * 1024, ge=1024, description="uncompressed chunk size [bytes]")
     flush_every: int = Field(0, ge=0, description="also close a chunk every N ticks (0: off)")
+    flush_s: float = Field(5.0, ge=0.0, le=3600.0, description="also close a chunk at the first "
+                           "tick this long [s of wall time] after the last flush (0: off)")
 
     @model_validator(mode="before")
     @classmethod
@@ -124,6 +129,7 @@ class McapLogger(Observer):
         self._vlines: VehicleLines | None = None
         self._scenario_written = False
         self._guard = DataGuard(logging.getLogger(f"vortexhub.{name}"))
+        self._flushed = time.monotonic()
 
     def spec(self) -> PluginSpec:
         return PluginSpec(role=Role.OBSERVER, observe_all=True,
@@ -273,8 +279,11 @@ class McapLogger(Observer):
         self._last_tick, self._last_t_ns = k, t
         if not repeat:
             self._ticks_seen += 1
-            if self.config.flush_every and self._ticks_seen % self.config.flush_every == 0:
+            now = time.monotonic()
+            if (self.config.flush_every and self._ticks_seen % self.config.flush_every == 0) \
+                    or (self.config.flush_s and now - self._flushed >= self.config.flush_s):
                 w.flush()
+                self._flushed = now
 
     def _write_channel(self, ch: _Channel, k: int, t: int, v: np.ndarray,
                        values: Mapping[str, np.ndarray]) -> None:

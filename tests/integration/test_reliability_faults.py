@@ -71,6 +71,8 @@ class Fault(Plugin):
                         "aero/particles": cloud}
             if self.mode == "exit":
                 os._exit(7)
+            if self.mode == "shape":
+                return {"fault/x": x, "fault/p_N": [x, 0.0]}
         return {"fault/x": x, "fault/p_N": [x, 0.0, 0.0], "aero/particles": np.full((2, 7), x)}
 
     def do_step(self, t_ns, dt_ns):
@@ -91,7 +93,8 @@ class DiskFull(Observer):
 '''
 
 
-def scenario(tmp_path: Path, mode: str, steps: int = 8, **extra) -> Path:
+def scenario(tmp_path: Path, mode: str, steps: int = 8, log: dict | None = None,
+             **extra) -> Path:
     (tmp_path / "faults.py").write_text(FAULTS)
     entry = {"use": "faults:Fault", "config": {"mode": mode}, **extra}
     text = dedent(f"""\
@@ -103,6 +106,7 @@ def scenario(tmp_path: Path, mode: str, steps: int = 8, **extra) -> Path:
             config: {{earth: flat, mass: {{mass: 1.0, principal: [0.05, 0.08, 0.10]}},
                       initial: {{altitude: 1000.0}}}}
           fault: {json.dumps(entry)}
+          log: {json.dumps({"use": "mcap", "config": log or {}})}
         """)
     path = tmp_path / f"{mode}.yaml"
     path.write_text(text)
@@ -172,16 +176,17 @@ def test_run_log_exists_when_the_run_starts(tmp_path):
 
 @pytest.mark.parametrize("mode, method, message", [
     ("raise", "get_outputs", "RuntimeError: fault plugin raised"),
+    ("shape", "get_outputs", "fault/p_N"),
     ("raise_finalize", "finalize", "RuntimeError: fault plugin raised in finalize")])
 def test_a_failing_plugin_gives_a_failed_summary_and_an_equal_mcap_status(tmp_path, mode,
                                                                           method, message):
     result = Simulation(scenario(tmp_path, mode), out=tmp_path / "run").run()
     summary, status, ticks = outcome(result.run_dir)
     assert summary["status"] == status["status"] == "FAILED"
-    tick = 3 if mode == "raise" else 9  # finalize: after the last tick (8)
+    tick = 9 if mode == "raise_finalize" else 3  # finalize: after the last tick (8)
     msg = summary["plugins"]["fault"]["message"]
     assert f"plugin 'fault' failed in {method} at tick {tick} " in msg and message in msg
-    assert ticks == (4 if mode == "raise" else 9)
+    assert ticks == (9 if mode == "raise_finalize" else 4)
     assert result.exit_code == 1
 
 
@@ -238,13 +243,15 @@ def test_sigterm_is_handled_like_ctrl_c(tmp_path):
     MCAP closed with the same status and every computed tick readable."""
     out = tmp_path / "run"
     rc, stdout, err = cli(["run", "freefall", "-q", "--set", "run.steps=2000000", "--out",
-                           str(out)], timeout=120, term_after=1.0, ready=out / "run.log")
+                           str(out)], timeout=120, term_after=3.0, ready=out / "run.log")
     assert rc == 143, stdout + err
     assert "Traceback" not in err
     summary, status, ticks = outcome(out)
     assert summary["status"] == status["status"] == "FAILED"
     assert summary["reason"] == status["reason"] == "terminated by SIGTERM"
-    assert ticks == summary["steps"] + 1 and ticks > 1
+    # every computed tick (3 s of them); +1 where the signal came between a tick's observers
+    # and the tick count
+    assert summary["steps"] + 1 <= ticks <= summary["steps"] + 2 and ticks > 1
 
 
 # ------------------------------------------------------------------------------ deadlines
@@ -290,3 +297,14 @@ def test_a_native_hang_still_leaves_a_failed_summary_and_a_closed_log(tmp_path):
         "grace; a hang in native code)")
     assert ticks == 3  # ticks 0..2 logged; tick 3 never completed
     assert "did not return from get_outputs" in (tmp_path / "run" / "run.log").read_text()
+
+
+def test_os_exit_loses_at_most_the_flush_window(tmp_path):
+    """os._exit(7) at tick 3 (no isolation: no summary.json can be written): run.log exists
+    and, with the logger's flush_every: 1, every tick before the exit is readable."""
+    path = scenario(tmp_path, "exit", log={"flush_every": 1})
+    rc, out, err = cli(["run", str(path), "-q", "--out", str(tmp_path / "run")], timeout=60)
+    assert rc == 7, out + err
+    assert "run started" in (tmp_path / "run" / "run.log").read_text()
+    rec = replay.open(tmp_path / "run" / "run.mcap")
+    assert not rec.complete and len(rec["vehicle/position_N"].t_ns) == 3
