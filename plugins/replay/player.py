@@ -55,6 +55,9 @@ class ReplayConfig(StrictModel):
             rec = open(self.file)
         except (ReplayError, OSError) as exc:
             raise ValueError(f"file: {exc}") from None
+        except Exception as exc:  # noqa: BLE001 - a crafted log is a config problem, not a crash
+            raise ValueError(f"file: {self.file}: cannot read this log: "
+                             f"{type(exc).__name__}: {exc}") from None
         recorded = [s for s in rec.signals if not s.startswith(_BUS_OWNED)]
         problems, chosen = [], []
         for pat in self.signals:
@@ -69,7 +72,7 @@ class ReplayConfig(StrictModel):
         for dup in sorted({o for o in outs if outs.count(o) > 1}):
             problems.append(f"rename: two replayed signals would both be named '{dup}'")
         if problems:
-            raise ValueError("; ".join(problems))
+            raise ValueError("\n    ".join(problems))  # one problem per key
         return self
 
 

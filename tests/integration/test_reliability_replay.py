@@ -80,3 +80,20 @@ def test_no_verify_skips_crcs_and_indexes_but_not_the_size_limits(tmp_path):
     assert result.exit_code == 2 and "ratio 5000" in result.output
     assert verify(CORPUS / "good.mcap") == verify(CORPUS / "good.mcap", deep=True) > 100
     assert verify(CORPUS / "chunk_crc_wrong.mcap", deep=False) == 0
+
+
+@pytest.mark.parametrize("name, says", [
+    ("metadata_not_utf8", "cannot read this log: UnicodeDecodeError"),
+    ("zstd_bomb_ratio", "malformed MCAP file"),
+    ("message_index_time_wrong", "malformed MCAP file")])
+def test_a_replay_plugin_on_a_crafted_file_is_a_config_problem(name, says, tmp_path):
+    from vortexhub.core.config import ConfigError, load_scenario
+
+    path = tmp_path / "s.yaml"
+    path.write_text("run: {dt: 0.001, steps: 3}\nplugins:\n  rp: {use: replay, config: "
+                    f"{{file: '{CORPUS / (name + '.mcap')}', signals: ['*']}}}}\n")
+    with pytest.raises(ConfigError) as info:
+        load_scenario(path)
+    (problem,) = info.value.problems
+    assert problem.path == "plugins.rp.config" and problem.message.startswith("file: ")
+    assert says in problem.message
