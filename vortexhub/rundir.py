@@ -90,6 +90,14 @@ def check_out_dir(out: str | Path, force: bool = False) -> None:
         raise _folder_problem(path, "is not empty (an old run's files would mix with this "
                                     "run's); give a new folder, or --force to write into it "
                                     "anyway")
+    parent = path.absolute()
+    while not parent.exists() and parent != parent.parent:
+        parent = parent.parent
+    if parent.is_dir() and not os.access(parent, os.W_OK | os.X_OK):
+        raise _folder_problem(path, f"cannot be written: {parent} is read-only or not "
+                                    "writable by this user")
+    if parent.exists() and not parent.is_dir():
+        raise _folder_problem(path, f"cannot be created: {parent} is a file, not a folder")
 
 
 def make_run_dir(name: str, out: str | Path | None = None, root: str | Path = "runs",

@@ -308,3 +308,25 @@ def test_os_exit_loses_at_most_the_flush_window(tmp_path):
     assert "run started" in (tmp_path / "run" / "run.log").read_text()
     rec = replay.open(tmp_path / "run" / "run.mcap")
     assert not rec.complete and len(rec["vehicle/position_N"].t_ns) == 3
+
+
+def test_an_unwritable_out_is_refused_before_the_run_starts(tmp_path):
+    """--out under a file, and on a read-only tmpfs (root only; skipped elsewhere): exit 2 with
+    one --out problem, before the progress bar's header is printed."""
+    (tmp_path / "afile").write_text("x")
+    cases = [(tmp_path / "afile" / "run", "is a file, not a folder")]
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k,ro", "tmpfs", str(ro)],
+                             capture_output=True, timeout=30).returncode == 0
+    if mounted:
+        cases.append((ro / "run", "is read-only or not writable by this user"))
+    try:
+        for out, says in cases:
+            rc, stdout, err = cli(["run", "freefall", "--set", "run.steps=3", "--out", str(out)])
+            assert rc == 2, stdout + err
+            assert "steps of" not in stdout and "Traceback" not in err
+            assert f"--out: {out}: cannot be" in err and says in err.replace("\n", " ")
+    finally:
+        if mounted:
+            subprocess.run(["umount", str(ro)], capture_output=True, timeout=30)

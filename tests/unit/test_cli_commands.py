@@ -261,7 +261,10 @@ def test_replay_delegates(tmp_path, monkeypatch):
     assert result.exit_code == 0, result.output
     assert calls == [(log, {"csv": ["aero/CL", "aero/CD"], "plot": ["aero/CL"],
                             "vtk": [0.1, 0.2], "start": 0.05, "end": None,
-                            "out": tmp_path / "x"})]
+                            "out": tmp_path / "x", "verify": True})]
+    calls.clear()
+    assert runner.invoke(app, ["replay", str(log), "--no-verify"]).exit_code == 0
+    assert calls[0][1]["verify"] is False
     bad = runner.invoke(app, ["replay", str(log), "--vtk", "soon"])
     assert bad.exit_code == 2 and "--vtk: expected times in seconds" in bad.stderr
 
