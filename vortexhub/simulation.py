@@ -267,7 +267,7 @@ class Simulation:
         """Run to the end and :meth:`finish`; ``progress(tick, t_ns, values)`` after each tick."""
         self._check_open()
         try:
-            self._catch_sigterm()
+            self._catch_signals()
             self.start()
             while not self.bus.done:
                 self.step()
@@ -275,27 +275,44 @@ class Simulation:
                     k = self.bus.tick - 1
                     progress(k, k * self.bus.dt_ns, self.bus.values)
         except KeyboardInterrupt:  # Ctrl-C: still summarise and finalize, report FAILED
-            self.bus.interrupt()
+            self._interrupted_in("interrupted")
         except _Terminated:  # SIGTERM: the same, with its own reason (exit code 143)
-            self.bus.interrupt(SIGTERM_REASON)
-        finally:
-            self._restore_sigterm()
+            self._interrupted_in(SIGTERM_REASON)
         return self.finish()
 
-    def _catch_sigterm(self) -> None:
-        """SIGTERM raises :class:`_Terminated` in the main thread while the run is going."""
+    def _interrupted_in(self, reason: str) -> None:
+        """Stop the run; the plugin whose call was running is named in its message."""
+        where = getattr(self, "_signalled_in", None)
+        if where is not None:
+            plugin, method, tick = where
+            self.bus.messages[plugin] = f"{reason} while in {method} at tick {tick}"
+        self.bus.interrupt(reason)
+
+    def _catch_signals(self) -> None:
+        """SIGINT and SIGTERM until :meth:`finish` is done: inside a participant's call they
+        raise (``KeyboardInterrupt``, :class:`_Terminated`: a hung plugin is stopped there);
+        anywhere else (the logger writing a chunk, the bus between calls, finalize) they ask
+        the run to stop after the tick, so that no file is left torn."""
         if threading.current_thread() is not threading.main_thread():
             return
 
         def handler(signum, frame):
-            raise _Terminated()
+            reason = SIGTERM_REASON if signum == signal.SIGTERM else "interrupted"
+            where = self.bus.watchdog.current()
+            if where is not None and self.result is None and self.bus.specs[
+                    where[0]].role.value == "participant":
+                self._signalled_in = where  # the call is disarmed while the exception unwinds
+                raise _Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
+            if self.result is None and not self.bus.done:
+                self.bus.interrupt(reason)
 
-        self._old_sigterm = signal.signal(signal.SIGTERM, handler)
+        self._old_handlers = {s: signal.signal(s, handler)
+                              for s in (signal.SIGINT, signal.SIGTERM)}
 
-    def _restore_sigterm(self) -> None:
-        if getattr(self, "_old_sigterm", None) is not None:
-            signal.signal(signal.SIGTERM, self._old_sigterm)
-            self._old_sigterm = None
+    def _restore_signals(self) -> None:
+        for s, old in (getattr(self, "_old_handlers", None) or {}).items():
+            signal.signal(s, old)
+        self._old_handlers = None
 
     def _stuck(self, plugin: str, method: str, tick: int, seconds: float) -> None:
         """The watchdog's last resort (a native hang): FAILED summary, log closed, exit 1."""
@@ -363,7 +380,7 @@ class Simulation:
                 report.status = Status.FAILED
                 summary.update(status="FAILED", errors=[*summary["errors"], why])
         finally:
-            self._restore_sigterm()
+            self._restore_signals()
             self._log.close()
         self.result = RunResult(self.run_dir, report, summary)
         return self.result

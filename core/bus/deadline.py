@@ -16,8 +16,8 @@ plugin has a deadline [s]. One daemon thread waits for the armed call's deadline
 
 A call that returns disarms the watchdog under a lock and clears an exception raised but not
 yet delivered, so a plugin that returns just at its deadline is never hit after it returned.
-Cost: a lock and a tuple per call (1.5 µs measured here); the thread looks every 0.1 s (or a tenth of
-the shortest deadline).
+Cost: a lock and a tuple per call (1.5 µs measured here); the thread looks every 0.1 s (or
+a tenth of the shortest deadline).
 """
 
 from __future__ import annotations
@@ -72,17 +72,16 @@ class Watchdog:
     def __bool__(self) -> bool:
         return bool(self.deadlines)
 
-    def arm(self, plugin: str, method: str, tick: int) -> None:
-        """Start the clock of one call of ``plugin`` (no-op if it has no deadline)."""
-        limit = self.deadlines.get(plugin)
-        if limit is None:
-            return
+    def arm(self, plugin: str, method: str, tick: int, timed: bool = True) -> None:
+        """Start the clock of one call of ``plugin`` (without a deadline, or not ``timed``:
+        only remembered, for :meth:`current`)."""
+        limit = self.deadlines.get(plugin) if timed else None
         with self._lock:
             self._token += 1
             self._armed = (self._token, plugin, method, tick, threading.get_ident(),
-                           time.monotonic() + limit)
+                           float("inf") if limit is None else time.monotonic() + limit)
             self._fired = False
-        if self._thread is None:
+        if self._thread is None and limit is not None:
             self._thread = threading.Thread(target=self._watch, name="vortexhub-deadline",
                                             daemon=True)
             self._thread.start()
@@ -95,6 +94,11 @@ class Watchdog:
             if armed is not None and fired:
                 _async_raise(armed[4], None)  # an exception not yet delivered: cleared
             return armed is not None and fired
+
+    def current(self) -> tuple[str, str, int] | None:
+        """``(plugin, method, tick)`` of the plugin call running now, or None (between calls)."""
+        armed = self._armed
+        return None if armed is None else (armed[1], armed[2], armed[3])
 
     def close(self) -> None:
         """End the watchdog thread."""

@@ -472,8 +472,7 @@ class Bus:
     def _call(self, name: str, method: str, k: int, fn, *args):
         self._trace(name, method, k)
         try:
-            if method in _TIMED:
-                self.watchdog.arm(name, method, k)
+            self.watchdog.arm(name, method, k, method in _TIMED)
             try:
                 return fn(*args)
             finally:

@@ -114,7 +114,7 @@ def scenario(tmp_path: Path, mode: str, steps: int = 8, log: dict | None = None,
 
 
 def cli(args: list[str], timeout: float = 120, term_after: float | None = None,
-        ready: Path | None = None):
+        ready: Path | None = None, sig: int = signal.SIGTERM):
     """Run the installed ``vortexhub`` in a child process; optionally SIGTERM it once ``ready``
     exists and ``term_after`` seconds passed; killed by its PID if it outlives ``timeout``."""
     exe = Path(sys.executable).with_name("vortexhub")
@@ -126,7 +126,7 @@ def cli(args: list[str], timeout: float = 120, term_after: float | None = None,
             while ready is not None and not ready.exists() and time.monotonic() < deadline:
                 time.sleep(0.05)
             time.sleep(term_after)
-            proc.send_signal(signal.SIGTERM)
+            proc.send_signal(sig)
         out, err = proc.communicate(timeout=timeout)
     finally:
         if proc.poll() is None:
@@ -249,9 +249,9 @@ def test_sigterm_is_handled_like_ctrl_c(tmp_path):
     summary, status, ticks = outcome(out)
     assert summary["status"] == status["status"] == "FAILED"
     assert summary["reason"] == status["reason"] == "terminated by SIGTERM"
-    # every computed tick (3 s of them); +1 where the signal came between a tick's observers
-    # and the tick count
-    assert summary["steps"] + 1 <= ticks <= summary["steps"] + 2 and ticks > 1
+    # every computed tick (3 s of them), the log verified (no chunk torn by the signal: it
+    # raises only inside a participant's call, elsewhere the run stops after the tick)
+    assert ticks == summary["steps"] + 1 and ticks > 1
 
 
 # ------------------------------------------------------------------------------ deadlines
@@ -330,3 +330,16 @@ def test_an_unwritable_out_is_refused_before_the_run_starts(tmp_path):
     finally:
         if mounted:
             subprocess.run(["umount", str(ro)], capture_output=True, timeout=30)
+
+
+def test_ctrl_c_in_a_hung_plugin_names_it(tmp_path):
+    """SIGINT while a plugin spins in get_outputs (deadline far away): exit 130, and the
+    summary names the plugin, the method and the tick it was in."""
+    path = scenario(tmp_path, "hang", deadline_s=600)
+    out = tmp_path / "run"
+    rc, stdout, err = cli(["run", str(path), "-q", "--out", str(out)], timeout=60,
+                          term_after=3.0, ready=out / "run.log", sig=signal.SIGINT)
+    assert rc == 130, stdout + err
+    summary, status, _ = outcome(out)
+    assert summary["status"] == status["status"] == "FAILED"
+    assert summary["plugins"]["fault"]["message"] == "interrupted while in get_outputs at tick 3"
