@@ -20,7 +20,7 @@ engine:
   vehicle: {include: vehicles/quadrotor.yaml}
   particles_every: 200          # [engine steps] aero/particles in the MCAP every 0.2 s
   wake:
-    p_per_step: 1
+    p_per_step: 3
     sigma: 0.035
     min_gamma: 0.002            # [m^2/s] 0.5 % of the blade circulation: no particles for
                                 # the unsteady shedding of a rotor in steady flight

@@ -16,13 +16,16 @@
 # revolution), its loads held in between.
 #
 # Aero numerics (reduced fidelity, chosen from prescribed-hover probes at 6000 rpm, 10
-# revolutions, docs/multirotor.md "Numerics"): 8 blade elements, 10 steps per revolution, 1
-# particle per node and step with cores sigma = 0.035 m (FLOWUnsteady's rule, 2.125 * 2 pi R /
-# (10 p), over-predicts CT by 19 % at p = 3 and more with fewer particles: a fat core cuts the
-# tip vortex's downwash), Euler steps, no particles for circulation changes below 0.5 % of the
-# blades' (min_gamma), the wake kept in a body box reaching 0.31 m (2.6 R) below the rotors.
-# One isolated rotor at these numerics: CT 0.0770 (+7 % on the experiment's 0.072; 0.0777
-# with 3 particles per step, for 2.5 x the particles).
+# revolutions, docs/multirotor.md "Numerics"): 8 blade elements, 10 steps per revolution, 3
+# particles per node and step with cores sigma = 0.035 m (overlap 1.4 of the tip's particle
+# spacing; FLOWUnsteady's rule 2.125 * 2 pi R / 30 = 0.053 m over-predicts CT by 19 % here: a
+# fat core cuts the tip vortex's downwash), Euler steps, no particles for circulation changes
+# below 0.5 % of the blades' (min_gamma), the wake kept in a body box reaching 0.31 m (2.6 R)
+# below the rotors. One isolated rotor at these numerics: CT 0.0777 (+8 % on the experiment's
+# 0.072). With 1 particle per step (0.0770 in steady hover) the rotors' thrust jumps by tens
+# of % within a revolution once their rpm differ: too lumpy a wake for a controlled flight.
+# Known limit (docs/multirotor.md "Status"): after ~13 revolutions the four wakes develop a
+# front/rear thrust split of up to +-30 % at these numerics.
 # Higher fidelity: --set plugins.aero.period=1 (20 steps per revolution) with
 # engine.wake.sigma=0.0175 and engine.vpm.integrator=rk3 (about 8x the cost).
 #
@@ -37,7 +40,7 @@ engine:
   vehicle: {include: vehicles/quadrotor.yaml}
   particles_every: 200          # [engine steps] aero/particles in the MCAP every 0.2 s
   wake:
-    p_per_step: 1
+    p_per_step: 3
     sigma: 0.035
     min_gamma: 0.002            # [m^2/s] 0.5 % of the blade circulation: no particles for
                                 # the unsteady shedding of a rotor in steady flight
