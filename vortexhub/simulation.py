@@ -48,6 +48,7 @@ import numpy as np
 
 from vortexhub.core.bus import Bus, BusBuildError, Connection, Plugin, RunReport, Signal, Status
 from vortexhub.core.bus.checkpoint import load_checkpoint, save_checkpoint
+from vortexhub.core.bus.isolate import ProcessPlugin
 from vortexhub.core.config import ConfigError, ConfigProblem, Scenario, load_scenario
 from vortexhub.core.config.warnings import scenario_warnings
 from vortexhub.core.signals import RUN_CONFIG
@@ -85,7 +86,8 @@ def build_bus(scenario: Scenario, run_dir: Path | None = None) -> Bus:
     problems: list[ConfigProblem] = []
     for name, entry in scenario.plugins.items():
         try:
-            plugins.append(entry.cls(name, entry.config))
+            plugins.append(ProcessPlugin(name, entry.cls, entry.config, entry.deadline_s)
+                           if entry.isolate == "process" else entry.cls(name, entry.config))
         except Exception as exc:  # noqa: BLE001 - reported with the scenario's other problems
             problems.append(ConfigProblem(scenario.file, entry.key_path,
                                           f"cannot create plugin '{entry.use}': "
@@ -98,7 +100,8 @@ def build_bus(scenario: Scenario, run_dir: Path | None = None) -> Bus:
               on_error={n: e.on_error for n, e in scenario.plugins.items()},
               run_dir=run_dir, case=scenario.case,
               resources={RUN_CONFIG.name: scenario.resolved()},
-              deadlines={n: e.deadline_s for n, e in scenario.plugins.items()})
+              deadlines={n: None if e.isolate == "process" else e.deadline_s  # its own
+                         for n, e in scenario.plugins.items()})
     try:
         bus.build()
     except BusBuildError as exc:

@@ -27,12 +27,16 @@ import threading
 import time
 from collections.abc import Callable, Mapping
 
-__all__ = ["DeadlineExceeded", "Watchdog"]
+__all__ = ["DeadlineExceeded", "FatalPluginError", "Watchdog"]
 
 Stuck = Callable[[str, str, int, float], None]
 
 
-class DeadlineExceeded(Exception):  # noqa: N818 - named for what happened
+class FatalPluginError(Exception):
+    """A failure that ends the run whatever the plugin's ``on_error`` (a hang, a dead child)."""
+
+
+class DeadlineExceeded(FatalPluginError):  # noqa: N818 - named for what happened
     """A plugin call ran past its deadline (raised in the caller's thread by the watchdog)."""
 
 

@@ -64,7 +64,7 @@ from vortexhub.core.bus.checkpoint import (
     restore_plugins,
     unsupported,
 )
-from vortexhub.core.bus.deadline import DeadlineExceeded, Watchdog
+from vortexhub.core.bus.deadline import DeadlineExceeded, FatalPluginError, Watchdog
 from vortexhub.core.bus.graph import Connection, Wiring, resolve
 from vortexhub.core.bus.plugin import Observer, Plugin, PluginSpec, Role, SetupContext, Snapshot
 from vortexhub.core.bus.report import PluginReport, RunReport
@@ -503,7 +503,7 @@ class Bus:
         self.errors.append(err)
         self.messages[name] = str(err)
         policy = self._on_error[name]
-        if isinstance(exc, DeadlineExceeded) or _write_error(exc):
+        if isinstance(exc, FatalPluginError) or _write_error(exc):
             policy = "abort"  # a hung plugin, or a file that cannot be written: never ignored
         if policy == "abort":
             self.status[name] = Status.FAILED

@@ -169,7 +169,7 @@ def _after_pruning(model: type[BaseModel], data: Any, exc: ValidationError,
 
 
 
-_TUNING = {"period", "on_error", "enabled", "deadline_s"}
+_TUNING = {"period", "on_error", "enabled", "deadline_s", "isolate"}
 
 
 def _engine_tuning(raw: dict) -> Any:
@@ -305,8 +305,8 @@ def load_scenario(source: str | Path | Mapping, overrides: Sequence[str] = (), *
         where = ("plugins", ENGINE_PLUGIN[0])
         problems.append(ConfigProblem(origin_of(where) or file, format_path(where),
                                       f"'{ENGINE_PLUGIN[0]}' is the plugin made from the engine "
-                                      "block; only period, on_error, deadline_s and enabled "
-                                      "may be set here (rename this plugin otherwise)"))
+                                      "block; only period, on_error, deadline_s, isolate and "
+                                      "enabled may be set here (rename this plugin otherwise)"))
 
     entries: dict[str, PluginEntry] = {}
     disabled: list[str] = []
@@ -359,7 +359,13 @@ def load_scenario(source: str | Path | Mapping, overrides: Sequence[str] = (), *
                                     period=settings.period, on_error=on_error, role=role,
                                     key_path=format_path(prefix),
                                     deadline_s=settings.deadline_s or DEADLINES_S.get(
-                                        settings.use, DEADLINES_S["default"]))
+                                        settings.use, DEADLINES_S["default"]),
+                                    isolate=settings.isolate)
+        if settings.isolate == "process" and role == "observer":
+            problems.append(ConfigProblem(origin_of((*prefix, "isolate")) or file,
+                                          format_path((*prefix, "isolate")),
+                                          "isolate: process is for participants; "
+                                          f"'{settings.use}' is an observer"))
     if problems or top is None:
         raise ConfigError(list(dict.fromkeys(problems)))  # same problem seen twice: once
     return Scenario(

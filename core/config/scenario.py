@@ -202,6 +202,10 @@ class PluginSettings(StrictModel):
         Longest per-tick call (``set_inputs``, ``get_outputs``, ``do_step``, ``observe``) [s];
         past it the run ends FAILED naming the plugin, the method and the tick. Default by
         kind: :data:`DEADLINES_S` (``default`` for a plugin it does not name).
+    isolate : {'none', 'process'}
+        ``process`` runs a participant in its own child process
+        (:mod:`vortexhub.core.bus.isolate`): a segfault, ``os._exit`` or native hang costs
+        the plugin (the run ends FAILED naming it), not the run's summary and log.
     config : dict
         The plugin's own settings, validated by its ``Config`` model.
     """
@@ -210,6 +214,7 @@ class PluginSettings(StrictModel):
     period: int | None = Field(None, ge=1)
     on_error: OnError | None = None
     deadline_s: float | None = Field(None, gt=0.0, le=7 * 86400.0, allow_inf_nan=False)
+    isolate: Literal["none", "process"] = "none"
     enabled: bool = True
     config: dict[str, Any] = Field(default_factory=dict)
 

@@ -71,6 +71,8 @@ class Fault(Plugin):
                         "aero/particles": cloud}
             if self.mode == "exit":
                 os._exit(7)
+            if self.mode == "segv":
+                ctypes.string_at(0)
             if self.mode == "shape":
                 return {"fault/x": x, "fault/p_N": [x, 0.0]}
         return {"fault/x": x, "fault/p_N": [x, 0.0, 0.0], "aero/particles": np.full((2, 7), x)}
@@ -343,3 +345,33 @@ def test_ctrl_c_in_a_hung_plugin_names_it(tmp_path):
     summary, status, _ = outcome(out)
     assert summary["status"] == status["status"] == "FAILED"
     assert summary["plugins"]["fault"]["message"] == "interrupted while in get_outputs at tick 3"
+
+
+# ------------------------------------------------------------------------ isolate: process
+
+@pytest.mark.parametrize("mode, how", [
+    ("segv", "killed by signal SIGSEGV"), ("exit", "exit code 7"),
+    ("sleep", "did not answer get_outputs within 1 s (killed)"),
+    ("raise", "RuntimeError: fault plugin raised (in the isolated process)")])
+def test_an_isolated_plugin_costs_only_itself(tmp_path, mode, how):
+    """With isolate: process, a segfault, os._exit, a native hang or a raise in the plugin end
+    its child: the run is FAILED naming plugin, method and tick, summary.json is written, the
+    MCAP is closed with the same status and holds every tick before the fault."""
+    path = scenario(tmp_path, mode, isolate="process", deadline_s=1.0)
+    rc, out, err = cli(["run", str(path), "-q", "--out", str(tmp_path / "run")], timeout=120)
+    assert rc == 1, out + err
+    assert "Traceback" not in err
+    summary, status, ticks = outcome(tmp_path / "run")
+    assert summary["status"] == status["status"] == "FAILED"
+    msg = summary["plugins"]["fault"]["message"]
+    assert msg.startswith("plugin 'fault' failed in get_outputs at tick 3 (t = 0.003 s)"), msg
+    assert how in msg
+    assert ticks == 4  # ticks 0..3: the failing tick is observed (the other plugins' outputs)
+
+
+def test_an_isolated_plugin_runs_like_the_plain_one(tmp_path):
+    plain = Simulation(scenario(tmp_path, "none"), out=tmp_path / "a").run()
+    iso = Simulation(scenario(tmp_path, "none", isolate="process"), out=tmp_path / "b").run()
+    assert plain.status == iso.status == "OK"
+    a, b = (replay.open(r.run_dir / "run.mcap")["fault/p_N"].values for r in (plain, iso))
+    assert np.array_equal(a, b) and len(a) == 9
