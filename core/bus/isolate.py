@@ -15,8 +15,9 @@ waiting parent) for at most the plugin's deadline, then the child is killed. The
 the parent's ``sys.path`` (a scenario-folder plugin module imports there too) and the setup
 context without its logger (it logs to its own stderr). Not carried: ``checkpoint()`` /
 ``restore()`` (an isolated plugin cannot be checkpointed; ``--checkpoint-every`` refuses it)
-and observers (participants only). Cost: one pickled round trip per call (~0.1 ms) and the
-child's start (an interpreter and the plugin's imports, ~1 s) at setup.
+and observers (participants only). Cost: one pickled round trip per call (0.6 ms measured
+here: the free fall's JSBSim 0.9 -> 2.7 ms per tick for three calls, same figures, on a loaded
+2-core machine) and the child's start (an interpreter and the plugin's imports) at setup.
 """
 
 from __future__ import annotations
