@@ -375,6 +375,7 @@ app.command("sweep")(__import__("vortexhub.study.cli", fromlist=["x"]).sweep_com
 app.command("plot-maneuver")(__import__("vortexhub.maneuver_plot", fromlist=["x"]).plot_maneuver)
 app.command("serve")(__import__("vortexhub.serve_client", fromlist=["x"]).serve_command)
 app.add_typer(__import__("vortexhub.serve_client", fromlist=["x"]).client_app, name="client")
+app.command("resume")(__import__("vortexhub.resume", fromlist=["x"]).resume_command)
 
 
 if __name__ == "__main__":  # pragma: no cover

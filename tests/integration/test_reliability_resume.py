@@ -1,0 +1,38 @@
+"""``vortexhub resume RUN_DIR`` (issue 18, item 7): the figures of a resumed run equal an
+uninterrupted run's, bit for bit (reference: the same scenario run once, straight through);
+a folder without a checkpoint, or with a file that is not one, is exit 2 and one line."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from typer.testing import CliRunner
+
+from vortexhub.cli import app
+
+runner = CliRunner()
+
+
+@pytest.mark.parametrize("case, steps, every", [("freefall", 100, 40), ("vortex_ring", 6, 4)])
+def test_resume_gives_the_uninterrupted_figures(tmp_path, case, steps, every):
+    first = tmp_path / "run"
+    done = runner.invoke(app, ["run", case, "-q", "--set", f"run.steps={steps}",
+                               "--checkpoint-every", str(every), "--out", str(first)])
+    assert done.exit_code == 0, done.output
+    resumed = runner.invoke(app, ["resume", str(first), "-q"])
+    assert resumed.exit_code == 0, resumed.output
+    tick = (steps // every) * every if steps % every else steps - every
+    a = json.loads((first / "summary.json").read_text())
+    b = json.loads((tmp_path / f"run-from-{tick}" / "summary.json").read_text())
+    assert b["status"] == "OK" and b["steps"] == a["steps"] == steps
+    assert b["figures"] == a["figures"]
+
+
+def test_resume_refuses_a_folder_without_a_checkpoint(tmp_path):
+    result = runner.invoke(app, ["resume", str(tmp_path)])
+    assert result.exit_code == 2 and "no checkpoint here" in result.stderr
+    (tmp_path / "checkpoint.pkl").write_bytes(b"not a pickle")
+    result = runner.invoke(app, ["resume", str(tmp_path)])
+    assert result.exit_code == 2 and "not a readable vortexhub checkpoint" in result.stderr
+    assert "Traceback" not in result.output
