@@ -101,7 +101,8 @@ def build_bus(scenario: Scenario, run_dir: Path | None = None) -> Bus:
               run_dir=run_dir, case=scenario.case,
               resources={RUN_CONFIG.name: scenario.resolved()},
               deadlines={n: None if e.isolate == "process" else e.deadline_s  # its own
-                         for n, e in scenario.plugins.items()})
+                         for n, e in scenario.plugins.items()},
+              nonfinite={n: e.nonfinite for n, e in scenario.plugins.items()})
     try:
         bus.build()
     except BusBuildError as exc:

@@ -46,7 +46,6 @@ Failure policy::
 
 from __future__ import annotations
 
-import errno
 import logging
 import time
 from collections import deque
@@ -66,11 +65,12 @@ from vortexhub.core.bus.checkpoint import (
 )
 from vortexhub.core.bus.deadline import DeadlineExceeded, FatalPluginError, Watchdog
 from vortexhub.core.bus.graph import Connection, Wiring, resolve
+from vortexhub.core.bus.guard import NonFiniteGuard
 from vortexhub.core.bus.plugin import Observer, Plugin, PluginSpec, Role, SetupContext, Snapshot
 from vortexhub.core.bus.report import PluginReport, RunReport
 from vortexhub.core.bus.resource import DeclaredView, resolve_resources
 from vortexhub.core.bus.signal import Signal
-from vortexhub.core.bus.status import BusBuildError, PluginError, Status, Terminate
+from vortexhub.core.bus.status import BusBuildError, PluginError, Status, Terminate, write_error
 
 HEALTH_PREFIX = "bus/health/"
 ON_ERROR = ("abort", "disable", "ignore")
@@ -105,6 +105,8 @@ class Bus:
     on_stuck : callable, optional
         ``on_stuck(plugin, method, tick, seconds)``: a call still running after its deadline
         and the grace (a native hang; ``core.bus.deadline.Watchdog``).
+    nonfinite : Mapping, optional
+        Per plugin name: ``warn`` (default) or ``fail`` on a NaN/inf output (``core.bus.guard``).
     """
 
     def __init__(self, plugins: list[Plugin], dt_ns: int, steps: int,
@@ -113,7 +115,8 @@ class Bus:
                  on_error: Mapping[str, str] | None = None,
                  run_dir: Path | None = None, case: str = "", record_trace: bool = False,
                  resources: Mapping[str, Any] | None = None,
-                 deadlines: Mapping[str, float | None] | None = None, on_stuck=None):
+                 deadlines: Mapping[str, float | None] | None = None, on_stuck=None,
+                 nonfinite: Mapping[str, str] | None = None):
         names = [p.name for p in plugins]
         dupes = sorted({n for n in names if names.count(n) > 1})
         if dupes:
@@ -144,7 +147,7 @@ class Bus:
         self._stop: str | None = None
         self._abort = False
         self._interrupted = False
-        self._nonfinite: set[str] = set()
+        self._guard = NonFiniteGuard(nonfinite or {}, self.dt_ns)
         self.watchdog = Watchdog(deadlines or {}, on_stuck)
 
     # ------------------------------------------------------------------ build
@@ -442,12 +445,7 @@ class Bus:
                 if key not in declared:
                     raise KeyError(f"output '{key}' is not declared in spec()")
                 arr = np.array(declared[key].coerce(value))
-                if key not in self._nonfinite and arr.dtype.kind in "fc" \
-                        and not np.isfinite(arr).all():
-                    self._nonfinite.add(key)  # warned once per signal; logged as such
-                    logging.getLogger(f"vortexhub.{name}").warning(
-                        "plugin '%s': output '%s' is NaN or infinite at tick %d (t = %.6g s)",
-                        name, key, k, k * self.dt_ns / 1e9)
+                self._guard.check(name, key, arr, k)  # NaN/inf: warned once, or fatal
                 self.values[key] = _frozen(arr)
         except Exception as exc:
             self._fail(name, "get_outputs", k, exc)
@@ -503,7 +501,7 @@ class Bus:
         self.errors.append(err)
         self.messages[name] = str(err)
         policy = self._on_error[name]
-        if isinstance(exc, FatalPluginError) or _write_error(exc):
+        if isinstance(exc, FatalPluginError) or write_error(exc):
             policy = "abort"  # a hung plugin, or a file that cannot be written: never ignored
         if policy == "abort":
             self.status[name] = Status.FAILED
@@ -533,12 +531,6 @@ class Bus:
         steps = max(min(self.tick - 1, self.steps), 0)
         return RunReport(status, steps, steps * self.dt_ns, wall_s, reason, plugins,
                          list(self.errors), list(self.trace))
-
-
-def _write_error(exc: BaseException) -> bool:
-    """Whether ``exc`` is a file-system write failure (disk full, quota, read-only, denied)."""
-    return isinstance(exc, OSError) and exc.errno in (
-        errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM, errno.EFBIG)
 
 
 def _frozen(arr: np.ndarray) -> np.ndarray:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import errno
 from enum import IntEnum
 
 
@@ -52,6 +53,13 @@ class PluginError(Exception):
             f"plugin '{plugin}' failed in {method} at tick {tick} (t = {t_s:.6g} s): "
             f"{type(cause).__name__}: {cause}"
         )
+
+
+def write_error(exc: BaseException) -> bool:
+    """Whether ``exc`` is a file-system write failure (disk full, quota, read-only, denied):
+    the bus ends the run FAILED on one, also from an observer."""
+    return isinstance(exc, OSError) and exc.errno in (
+        errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM, errno.EFBIG)
 
 
 class BusBuildError(Exception):

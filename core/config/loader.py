@@ -169,7 +169,7 @@ def _after_pruning(model: type[BaseModel], data: Any, exc: ValidationError,
 
 
 
-_TUNING = {"period", "on_error", "enabled", "deadline_s", "isolate"}
+_TUNING = {"period", "on_error", "enabled", "deadline_s", "isolate", "nonfinite"}
 
 
 def _engine_tuning(raw: dict) -> Any:
@@ -305,8 +305,9 @@ def load_scenario(source: str | Path | Mapping, overrides: Sequence[str] = (), *
         where = ("plugins", ENGINE_PLUGIN[0])
         problems.append(ConfigProblem(origin_of(where) or file, format_path(where),
                                       f"'{ENGINE_PLUGIN[0]}' is the plugin made from the engine "
-                                      "block; only period, on_error, deadline_s, isolate and "
-                                      "enabled may be set here (rename this plugin otherwise)"))
+                                      "block; only period, on_error, deadline_s, isolate, "
+                                      "nonfinite and enabled may be set here (rename this "
+                                      "plugin otherwise)"))
 
     entries: dict[str, PluginEntry] = {}
     disabled: list[str] = []
@@ -360,7 +361,7 @@ def load_scenario(source: str | Path | Mapping, overrides: Sequence[str] = (), *
                                     key_path=format_path(prefix),
                                     deadline_s=settings.deadline_s or DEADLINES_S.get(
                                         settings.use, DEADLINES_S["default"]),
-                                    isolate=settings.isolate)
+                                    isolate=settings.isolate, nonfinite=settings.nonfinite)
         if settings.isolate == "process" and role == "observer":
             problems.append(ConfigProblem(origin_of((*prefix, "isolate")) or file,
                                           format_path((*prefix, "isolate")),

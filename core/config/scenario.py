@@ -206,6 +206,9 @@ class PluginSettings(StrictModel):
         ``process`` runs a participant in its own child process
         (:mod:`vortexhub.core.bus.isolate`): a segfault, ``os._exit`` or native hang costs
         the plugin (the run ends FAILED naming it), not the run's summary and log.
+    nonfinite : {'warn', 'fail'}
+        A NaN or infinite output: warned once per signal (``warn``), or the run ends FAILED
+        naming plugin, tick and signal (``fail``; :mod:`vortexhub.core.bus.guard`).
     config : dict
         The plugin's own settings, validated by its ``Config`` model.
     """
@@ -215,6 +218,7 @@ class PluginSettings(StrictModel):
     on_error: OnError | None = None
     deadline_s: float | None = Field(None, gt=0.0, le=7 * 86400.0, allow_inf_nan=False)
     isolate: Literal["none", "process"] = "none"
+    nonfinite: Literal["warn", "fail"] = "warn"
     enabled: bool = True
     config: dict[str, Any] = Field(default_factory=dict)
 

@@ -375,3 +375,15 @@ def test_an_isolated_plugin_runs_like_the_plain_one(tmp_path):
     assert plain.status == iso.status == "OK"
     a, b = (replay.open(r.run_dir / "run.mcap")["fault/p_N"].values for r in (plain, iso))
     assert np.array_equal(a, b) and len(a) == 9
+
+
+def test_nonfinite_fail_ends_the_run_at_the_first_nan(tmp_path):
+    """nonfinite: fail on the plugin that returns NaN at tick 3: FAILED there, naming plugin,
+    method, tick and signal (the default, warn, is test_nan_outputs_are_logged...)."""
+    result = Simulation(scenario(tmp_path, "nan", nonfinite="fail"), out=tmp_path / "run").run()
+    summary, status, ticks = outcome(result.run_dir)
+    assert summary["status"] == status["status"] == "FAILED"
+    assert summary["plugins"]["fault"]["message"] == (
+        "plugin 'fault' failed in get_outputs at tick 3 (t = 0.003 s): NonFiniteOutput: output "
+        "'fault/x' is NaN or infinite (plugins.fault.nonfinite: fail)")
+    assert ticks == 4

@@ -223,11 +223,12 @@ def test_engine_block_becomes_plugin_aero(tmp_path, engine_installed):
     assert s.resolved()["engine"] == {"n_span": 40}
     assert s.resolved()["plugins"]["aero"] == {"use": "engine", "period": 2, "on_error": "abort",
                                                "deadline_s": 3600.0, "isolate": "none",
-                                               "enabled": True}
+                                               "nonfinite": "warn", "enabled": True}
     assert problems_of(path, ["engine.n_span=1", "plugins.aero.on_error=skip",
                               "plugins.aero.config={}"]) == [
         "e.yaml: plugins.aero: 'aero' is the plugin made from the engine block; only period, "
-        "on_error, deadline_s, isolate and enabled may be set here (rename this plugin otherwise)",
+        "on_error, deadline_s, isolate, nonfinite and enabled may be set here (rename this "
+        "plugin otherwise)",
         "--set engine.n_span=1: engine.n_span: must be >= 2 (got 1)",
     ]
     assert problems_of(path, ["plugins.aero.on_error=skip"]) == [
