@@ -266,6 +266,23 @@ def test_a_plugin_drives_the_rotor_speed(tmp_path):
                                rtol=1e-12)
 
 
+def _one_tick(sc, out):
+    """Values after the first tick of scenario dict ``sc``, and the engine's rotor geometry."""
+    sim = vh.Simulation(vh.load_scenario(sc), out=out, force=True)
+    sim.step()
+    values = dict(sim.values)
+    geom = sim.bus.plugins["aero"].vehicle.rotors[0].geometry
+    sim.finish()
+    return values, geom
+
+
+def _static_collective(tmp_path, deg=3.0):
+    """The first tick of the rotor with its own static ``collective_deg``."""
+    sc = _scenario(tmp_path / "static")
+    sc["engine"]["vehicle"]["rotors"]["prop"]["collective_deg"] = deg
+    return _one_tick(sc, tmp_path / "run_static")
+
+
 def test_a_rotor_system_collective_pitches_every_blade(tmp_path):
     """``rotor_systems.<s>.collective`` turns the blades about their leading edge like the
     rotor's own static ``collective_deg`` (added to the twist): the same loads to round-off
@@ -273,17 +290,8 @@ def test_a_rotor_system_collective_pitches_every_blade(tmp_path):
     spline by that constant); the static-collective rotor itself is the reference."""
     sc = _scenario(tmp_path / "system")
     sc["engine"]["vehicle"]["rotor_systems"]["main"]["collective"] = "3deg"
-    sim = vh.Simulation(vh.load_scenario(sc), out=tmp_path / "run_sys", force=True)
-    sim.step()
-    by_system = dict(sim.values)
-    sim.finish()
-    sc = _scenario(tmp_path / "static")
-    sc["engine"]["vehicle"]["rotors"]["prop"]["collective_deg"] = 3.0
-    sim = vh.Simulation(vh.load_scenario(sc), out=tmp_path / "run_static", force=True)
-    sim.step()
-    static = dict(sim.values)
-    geom = sim.bus.plugins["aero"].vehicle.rotors[0].geometry
-    sim.finish()
+    by_system, _ = _one_tick(sc, tmp_path / "run_sys")
+    static, geom = _static_collective(tmp_path)
     for key in ("thrust", "torque"):
         assert float(by_system[f"aero/prop/{key}"]) == pytest.approx(
             float(static[f"aero/prop/{key}"]), rel=1e-9)
@@ -293,20 +301,13 @@ def test_a_rotor_system_collective_pitches_every_blade(tmp_path):
 
 
 def test_a_plugin_drives_the_collective(tmp_path):
-    """``vehicle/collective/<system>`` [rad] from a plugin (here a generic prescribed signal)
-    overrides the config's collective: 3 deg published gives the static 3 deg loads."""
+    """``vehicle/collective/<system>`` [rad] from a plugin (the prescribed plugin's
+    ``collective:`` block) overrides the config's collective: 3 deg published gives the
+    static 3 deg loads."""
     sc = _scenario(tmp_path)
     sc["plugins"]["pitch"] = {"use": "prescribed", "config": {
-        "velocity_N": [V_AXIAL, 0.0, 0.0],
-        "signals": {"vehicle/collective/main": {"function": "3deg", "unit": "rad"}}}}
-    sim = vh.Simulation(vh.load_scenario(sc), out=tmp_path / "driven", force=True)
-    sim.step()
-    driven = dict(sim.values)
-    sim.finish()
-    sc = _scenario(tmp_path / "static")
-    sc["engine"]["vehicle"]["rotors"]["prop"]["collective_deg"] = 3.0
-    sim = vh.Simulation(vh.load_scenario(sc), out=tmp_path / "run_static", force=True)
-    sim.step()
+        "velocity_N": [V_AXIAL, 0.0, 0.0], "collective": {"main": "3deg"}}}
+    driven, _ = _one_tick(sc, tmp_path / "driven")
+    static, _ = _static_collective(tmp_path)
     assert float(driven["aero/prop/thrust"]) == pytest.approx(
-        float(sim.values["aero/prop/thrust"]), rel=1e-9)
-    sim.finish()
+        float(static["aero/prop/thrust"]), rel=1e-9)
