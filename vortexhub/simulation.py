@@ -86,7 +86,8 @@ def build_bus(scenario: Scenario, run_dir: Path | None = None) -> Bus:
     problems: list[ConfigProblem] = []
     for name, entry in scenario.plugins.items():
         try:
-            plugins.append(ProcessPlugin(name, entry.cls, entry.config, entry.deadline_s)
+            plugins.append(ProcessPlugin(name, entry.cls, entry.config, entry.deadline_s,
+                                         entry.memory_gb)
                            if entry.isolate == "process" else entry.cls(name, entry.config))
         except Exception as exc:  # noqa: BLE001 - reported with the scenario's other problems
             problems.append(ConfigProblem(scenario.file, entry.key_path,

@@ -10,14 +10,15 @@ the proxy raises ``PluginError``-worthy ``IsolatedProcessError`` naming the exit
 signal), the bus ends the run FAILED naming plugin, method and tick, and ``summary.json`` and
 the log are written as after any failure.
 
-A call waits in slices of 0.1 s (so that Ctrl-C, SIGTERM and the bus's deadline reach the
-waiting parent) for at most the plugin's deadline, then the child is killed. The child gets
-the parent's ``sys.path`` (a scenario-folder plugin module imports there too) and the setup
-context without its logger (it logs to its own stderr). Not carried: ``checkpoint()`` /
+A call waits in slices of 0.1 s (so that Ctrl-C and SIGTERM reach the waiting parent); a
+per-tick call (``set_inputs``, ``get_outputs``, ``do_step``) at most the plugin's deadline, then
+the child is killed (``setup``, which starts an interpreter and imports, has none). The child
+gets the parent's ``sys.path`` (a scenario-folder plugin module imports there too) and the
+setup context without its logger (it logs to its own stderr). Not carried: ``checkpoint()`` /
 ``restore()`` (an isolated plugin cannot be checkpointed; ``--checkpoint-every`` refuses it)
-and observers (participants only). Cost: one pickled round trip per call (0.6 ms measured
-here: the free fall's JSBSim 0.9 -> 2.7 ms per tick for three calls, same figures, on a loaded
-2-core machine) and the child's start (an interpreter and the plugin's imports) at setup.
+and observers (participants only). Cost: one pickled round trip per call (0.6 ms measured here:
+the free fall's JSBSim 0.9 -> 2.7 ms per tick for three calls, same figures, on a loaded 2-core
+machine) and the child's start (an interpreter and the plugin's imports) at setup.
 """
 
 from __future__ import annotations
@@ -37,8 +38,7 @@ from vortexhub.core.bus.status import Terminate
 
 __all__ = ["IsolatedPluginError", "IsolatedProcessError", "ProcessPlugin"]
 
-_CALLS = ("setup", "initialize", "set_inputs", "get_outputs", "do_step", "summary",
-          "on_summary", "finalize")
+_TIMED = ("set_inputs", "get_outputs", "do_step")  # under the deadline, as on the bus
 
 
 class IsolatedProcessError(FatalPluginError):
@@ -50,10 +50,15 @@ class IsolatedPluginError(RuntimeError):
     """The isolated plugin raised (its type and text; ``on_error`` applies as usual)."""
 
 
-def _child(conn, paths: list[str], payload: bytes) -> None:  # pragma: no cover - a child
+def _child(conn, paths: list[str], payload: bytes,
+           memory_bytes: int | None = None) -> None:  # pragma: no cover - a child
     """The child's loop: build the plugin, answer calls until ``finalize`` or EOF."""
     sys.path[:0] = [p for p in paths if p not in sys.path]
     cls, name, config = pickle.loads(payload)
+    if memory_bytes:  # address space: an allocation past it is a MemoryError in the plugin
+        import resource
+
+        resource.setrlimit(resource.RLIMIT_AS, (memory_bytes, memory_bytes))
     plugin = cls(name, config)
     while True:
         try:
@@ -91,13 +96,17 @@ class ProcessPlugin(Plugin):
         Its validated config (picklable).
     deadline_s : float, optional
         Longest wait for one answer [s] (default: no limit).
+    memory_gb : float, optional
+        The child's address-space limit [GB] (``RLIMIT_AS``): runaway memory becomes a
+        ``MemoryError`` of the plugin instead of the machine's out-of-memory killer.
     """
 
     def __init__(self, name: str, cls: type, config: Any = None,
-                 deadline_s: float | None = None):
+                 deadline_s: float | None = None, memory_gb: float | None = None):
         self.local = cls(name, config)  # spec() and resources() (pure), at build and check
         super().__init__(name, self.local.config)
         self.cls, self.deadline_s = cls, deadline_s
+        self.memory_bytes = int(memory_gb * 1e9) if memory_gb else None
         self._proc = None
         self._conn = None
 
@@ -118,7 +127,8 @@ class ProcessPlugin(Plugin):
         ctx = mp.get_context("spawn")
         self._conn, child = ctx.Pipe()
         payload = pickle.dumps((self.cls, self.name, self.config))
-        self._proc = ctx.Process(target=_child, args=(child, list(sys.path), payload),
+        self._proc = ctx.Process(target=_child, args=(child, list(sys.path), payload,
+                                                      self.memory_bytes),
                                  name=f"vortexhub-{self.name}", daemon=True)
         self._proc.start()
         child.close()
@@ -140,14 +150,14 @@ class ProcessPlugin(Plugin):
         except (BrokenPipeError, OSError):
             raise self._died(method) from None
         started = time.monotonic()
+        limit = self.deadline_s if method in _TIMED else None  # setup may import for long
         try:
             while not self._conn.poll(0.1):
                 if not self._proc.is_alive() and not self._conn.poll(0):
                     raise self._died(method)
-                if self.deadline_s is not None and time.monotonic() - started > self.deadline_s:
+                if limit is not None and time.monotonic() - started > limit:
                     raise IsolatedProcessError(f"the isolated process of '{self.name}' did not "
-                                               f"answer {method} within {self.deadline_s:g} s "
-                                               "(killed)")
+                                               f"answer {method} within {limit:g} s (killed)")
         except BaseException:  # the deadline, Ctrl-C, SIGTERM: the child is not waited for
             self._kill()
             raise

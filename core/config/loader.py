@@ -169,7 +169,7 @@ def _after_pruning(model: type[BaseModel], data: Any, exc: ValidationError,
 
 
 
-_TUNING = {"period", "on_error", "enabled", "deadline_s", "isolate", "nonfinite"}
+_TUNING = {"period", "on_error", "enabled", "deadline_s", "isolate", "nonfinite", "memory_gb"}
 
 
 def _engine_tuning(raw: dict) -> Any:
@@ -361,7 +361,8 @@ def load_scenario(source: str | Path | Mapping, overrides: Sequence[str] = (), *
                                     key_path=format_path(prefix),
                                     deadline_s=settings.deadline_s or DEADLINES_S.get(
                                         settings.use, DEADLINES_S["default"]),
-                                    isolate=settings.isolate, nonfinite=settings.nonfinite)
+                                    isolate=settings.isolate, nonfinite=settings.nonfinite,
+                                    memory_gb=settings.memory_gb)
         if settings.isolate == "process" and role == "observer":
             problems.append(ConfigProblem(origin_of((*prefix, "isolate")) or file,
                                           format_path((*prefix, "isolate")),

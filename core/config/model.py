@@ -60,12 +60,14 @@ class PluginEntry:
     deadline_s: float | None = None  # per-tick call deadline [s] (PluginSettings.deadline_s)
     isolate: str = "none"  # "process": in a child process (PluginSettings.isolate)
     nonfinite: str = "warn"  # "fail": a NaN/inf output ends the run (PluginSettings.nonfinite)
+    memory_gb: float | None = None  # isolate: process: the child's memory limit [GB]
 
     def resolved(self) -> dict:
         """JSON-ready entry with every default filled in."""
         return {"use": self.use, "period": self.period, "on_error": self.on_error,
                 "deadline_s": self.deadline_s, "isolate": self.isolate,
-                "nonfinite": self.nonfinite, "enabled": True, "config": _dump(self.config)}
+                "nonfinite": self.nonfinite, "memory_gb": self.memory_gb, "enabled": True,
+                "config": _dump(self.config)}
 
 
 @dataclass

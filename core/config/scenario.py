@@ -206,6 +206,10 @@ class PluginSettings(StrictModel):
         ``process`` runs a participant in its own child process
         (:mod:`vortexhub.core.bus.isolate`): a segfault, ``os._exit`` or native hang costs
         the plugin (the run ends FAILED naming it), not the run's summary and log.
+    memory_gb : float, optional
+        With ``isolate: process``: the child's address-space limit [GB]; past it the plugin
+        gets a ``MemoryError`` (the run ends FAILED naming it) instead of the machine's
+        out-of-memory killer taking the run.
     nonfinite : {'warn', 'fail'}
         A NaN or infinite output: warned once per signal (``warn``), or the run ends FAILED
         naming plugin, tick and signal (``fail``; :mod:`vortexhub.core.bus.guard`).
@@ -219,6 +223,7 @@ class PluginSettings(StrictModel):
     deadline_s: float | None = Field(None, gt=0.0, le=7 * 86400.0, allow_inf_nan=False)
     isolate: Literal["none", "process"] = "none"
     nonfinite: Literal["warn", "fail"] = "warn"
+    memory_gb: float | None = Field(None, gt=0.0, le=1e6, allow_inf_nan=False)
     enabled: bool = True
     config: dict[str, Any] = Field(default_factory=dict)
 
@@ -226,6 +231,9 @@ class PluginSettings(StrictModel):
     def _use_given(self) -> PluginSettings:
         if self.enabled and not self.use:
             raise ValueError("'use' is required: an installed plugin name or module:Class")
+        if self.memory_gb is not None and self.isolate != "process":
+            raise ValueError("memory_gb limits the child process of isolate: process; give "
+                             "isolate: process too")
         return self
 
 

@@ -73,6 +73,8 @@ class Fault(Plugin):
                 os._exit(7)
             if self.mode == "segv":
                 ctypes.string_at(0)
+            if self.mode == "memory":
+                self.hog = [bytearray(1 << 28) for _ in range(64)]  # 16 GiB, 256 MiB at a time
             if self.mode == "shape":
                 return {"fault/x": x, "fault/p_N": [x, 0.0]}
         return {"fault/x": x, "fault/p_N": [x, 0.0, 0.0], "aero/particles": np.full((2, 7), x)}
@@ -387,3 +389,16 @@ def test_nonfinite_fail_ends_the_run_at_the_first_nan(tmp_path):
         "plugin 'fault' failed in get_outputs at tick 3 (t = 0.003 s): NonFiniteOutput: output "
         "'fault/x' is NaN or infinite (plugins.fault.nonfinite: fail)")
     assert ticks == 4
+
+
+def test_runaway_memory_in_an_isolated_plugin_is_its_memory_error(tmp_path):
+    """16 GiB asked for under memory_gb: 3 (the child's address space): a MemoryError of the
+    plugin, the run FAILED naming it, the machine untouched."""
+    path = scenario(tmp_path, "memory", isolate="process", memory_gb=3.0)
+    rc, out, err = cli(["run", str(path), "-q", "--out", str(tmp_path / "run")], timeout=120)
+    assert rc == 1, out + err
+    summary, status, ticks = outcome(tmp_path / "run")
+    assert summary["status"] == status["status"] == "FAILED"
+    assert summary["plugins"]["fault"]["message"].startswith(
+        "plugin 'fault' failed in get_outputs at tick 3 (t = 0.003 s): IsolatedPluginError: "
+        "MemoryError")

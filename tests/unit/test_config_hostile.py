@@ -1,7 +1,7 @@
 """Hostile scenarios (issue 18, items 1 and 2): refused at check, one line per problem, no
 traceback, nothing imported or written.
 
-The corpus is ``tests/data/bad_scenarios/*.yaml`` (107 files): each starts with one
+The corpus is ``tests/data/bad_scenarios/*.yaml`` (108 files): each starts with one
 ``# expect: ...`` comment per problem it must produce (the problem line, or its beginning where
 the rest names this machine's folders), in order. Every file goes through ``vortexhub check`` and
 ``vortexhub run`` (typer's CliRunner): exit 2, the header line, exactly the expected problem

@@ -223,7 +223,8 @@ def test_engine_block_becomes_plugin_aero(tmp_path, engine_installed):
     assert s.resolved()["engine"] == {"n_span": 40}
     assert s.resolved()["plugins"]["aero"] == {"use": "engine", "period": 2, "on_error": "abort",
                                                "deadline_s": 3600.0, "isolate": "none",
-                                               "nonfinite": "warn", "enabled": True}
+                                               "nonfinite": "warn", "memory_gb": None,
+                                               "enabled": True}
     assert problems_of(path, ["engine.n_span=1", "plugins.aero.on_error=skip",
                               "plugins.aero.config={}"]) == [
         "e.yaml: plugins.aero: 'aero' is the plugin made from the engine block; only period, "
