@@ -90,6 +90,9 @@ def check_out_dir(out: str | Path, force: bool = False) -> None:
         raise _folder_problem(path, "is not empty (an old run's files would mix with this "
                                     "run's); give a new folder, or --force to write into it "
                                     "anyway")
+    if force and (path / "run.mcap").exists():  # the logger would refuse it: no run unlogged
+        raise _folder_problem(path, "holds an old run's log run.mcap, which no run overwrites "
+                                    "(not even with --force); remove it or give a new folder")
     parent = path.absolute()
     while not parent.exists() and parent != parent.parent:
         parent = parent.parent
@@ -107,7 +110,8 @@ def make_run_dir(name: str, out: str | Path | None = None, root: str | Path = "r
     A second run within the same second gets ``-2``, ``-3`` ... appended. ``out`` may be a new
     or an empty folder; a folder that holds anything (an old run's files) is refused unless
     ``force`` (then files of the same names are overwritten, except the MCAP log, which never
-    overwrites a file).
+    overwrites a file: a folder holding ``run.mcap`` is refused even with ``force``, so that no
+    run goes unlogged).
 
     Raises
     ------

@@ -306,6 +306,12 @@ def test_force_writes_into_a_non_empty_out(tmp_path):
     assert result.exit_code == 0, result.output
     assert (old / "summary.json").is_file() and (old / "run.mcap").is_file()
     assert (old / "notes.txt").read_text() == "mine\n"
+    # a second --force run into the same folder would run without its log: refused up front
+    again = runner.invoke(app, ["run", str(scenario), "-q", "--out", str(old), "--force"])
+    assert again.exit_code == 2, again.output
+    assert problem_lines(again.stderr) == [
+        f"--out: {old}: holds an old run's log run.mcap, which no run overwrites (not even "
+        "with --force); remove it or give a new folder"]
 
 
 def test_an_include_bomb_stops_at_the_include_limit(tmp_path):
