@@ -107,9 +107,10 @@ def test_quadrotor_mass_block():
 
 @pytest.mark.parametrize("case", ["quadrotor_hover_step", "quadrotor_forward"])
 def test_quadrotor_scenarios_close_the_loop_for_a_few_steps(tmp_path, case):
-    """A few ticks of each packaged quadrotor scenario (the full runs: tests/validation/
-    test_quadrotor_flight.py): JSBSim holds the vehicle, the four controller FMUs run on the bus, the
-    motors publish every rotor speed the engine turns its rotors at, and the mixer commands
+    """A few ticks of each packaged quadrotor scenario (the full runs:
+    tests/validation/test_quadrotor_flight.py): JSBSim holds the vehicle, the four controller
+    FMUs run on the bus, the motors publish every rotor speed the engine turns its rotors at,
+    and the mixer commands
     the hover thrust: m g = 11.77 N as four equal rotor speeds."""
     sc = vh.load_scenario(case, ["run.t_end=0.004", "plugins.vtk.enabled=false"])
     sim = vh.Simulation(sc, out=tmp_path / "run", force=True)
