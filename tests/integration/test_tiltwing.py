@@ -139,6 +139,9 @@ def test_tiltwing_transition_default_run(tmp_path):
     hover = t < 0.25
     # hover: the rotors carry about the weight (the mass was set from this, +-20 %)
     assert -fz[hover][-1] == pytest.approx(weight, rel=0.2)
+    # cruise: the collective zeroes the net axial force (measured 0.0 N; within 10 % of W)
+    fx = np.array([float(r["aero/force_B.x"]) for r in rows])
+    assert abs(fx[t > 2.7].mean()) < 0.1 * weight
     for row in rows:
         for name in SURFACES:
             assert math.isfinite(float(row[f"aero/{name}/CL"]))
