@@ -174,18 +174,32 @@ def _wing_warnings(scenario: Any) -> list[str]:
     return out
 
 
+def _published_rpm(scenario: Any) -> dict[str, Any]:
+    """Rotor-system speed functions that a prescribed plugin publishes (they win over the
+    vehicle file's own ``rpm``), by system name."""
+    out = {}
+    for entry in scenario.plugins.values():
+        functions = getattr(getattr(entry, "config", None), "functions", None)
+        rpm = getattr(functions, "rpm", None)
+        if isinstance(rpm, dict):
+            out.update(rpm)
+    return out
+
+
 def _rotor_step_warnings(scenario: Any) -> list[str]:
     """Rotors that turn more than MAX_ROTOR_STEP_DEG per engine step (module docstring)."""
     engine = scenario.engine
     vehicle = getattr(engine, "vehicle", None) if engine is not None else None
     if vehicle is None or not vehicle.rotors:
         return []
-    entry = scenario.plugins.get("engine")
+    entry = next((e for e in scenario.plugins.values() if getattr(e, "use", None) == "engine"),
+                 scenario.plugins.get("aero"))  # the plugin made from the engine block
     period = getattr(entry, "period", 1) or 1
     dt = float(scenario.run.dt) * period
+    published = _published_rpm(scenario)
     out = []
     for name, rc in vehicle.rotors.items():
-        fn = vehicle.rotor_systems[rc.system].rpm
+        fn = published.get(rc.system, vehicle.rotor_systems[rc.system].rpm)
         if fn is None:
             continue
         step_deg = abs(float(fn.value(0.0))) * 360.0 / 60.0 * dt

@@ -67,3 +67,18 @@ def test_a_rotor_turning_too_far_per_step_is_warned_about():
     assert not [w for w in scenario_warnings(load_scenario("dji9443_hover")) if "rotor" in w]
     lines = scenario_warnings(load_scenario("dji9443_hover", ["run.dt=0.002"]))
     assert any("engine.vehicle.rotors.rotor" in w and "64.8 deg" in w for w in lines)
+
+
+def test_the_rotor_step_warning_uses_the_engine_period_and_a_published_rpm():
+    """The engine's own period multiplies its step (plugins.aero.period 2 on the DJI hover:
+    20 deg, at the limit, then 21.6 deg with dt 1/(36 n) * 1.08); a prescribed plugin's rpm
+    for the system wins over the vehicle file's (tiltwing: its schedule flies 1000 rpm, 18 deg
+    per 3 ms step, while the vehicle file says 1400 rpm, which would be 25.2 deg)."""
+    from vortexhub.core.config import load_scenario
+    from vortexhub.core.config.warnings import scenario_warnings
+
+    lines = scenario_warnings(load_scenario("dji9443_hover", [
+        "plugins.aero.period=2", "run.dt=3.3333333333333335e-04"]))
+    assert any("engine.vehicle.rotors.rotor" in w and "21.6 deg" in w for w in lines)
+    assert not [w for w in scenario_warnings(load_scenario("tiltwing_transition"))
+                if "deg per step" in w]
