@@ -41,10 +41,11 @@ CQ = Q/(rho n^2 D^5), whatever rho and n), the median over the window's ticks.
 Files at finalize, with a run folder: ``rotor_history.csv`` (tick, t, and every rotor's
 scalars plus its revolutions), ``rotor_loading.csv`` (window-mean blade-0 loading by r/R) and
 PNG plots in ``plots/``: ``rotor_CT_<rotor>.png`` (CT and thrust vs revolution with the
-reference band and the reference thrust history), ``rotor_loading_<rotor>.png`` (np and tp vs
-r/R with the reference loading) and, for a rotor whose loading varies over the revolution
-(``np75_amp_rel`` > 1 %, or ``azimuth_plot: true``), ``rotor_azimuth_<rotor>.png`` (np at 0.75 R
-vs azimuth over the window).
+reference band and the reference thrust history), ``rotor_coefficients_<rotor>.png`` (CT, CQ
+and the rpm vs time, for maneuvers that change the rotor speed), ``rotor_loading_<rotor>.png``
+(np and tp vs r/R with the reference loading) and, for a rotor whose loading varies over the
+revolution (``np75_amp_rel`` > 1 %, or ``azimuth_plot: true``), ``rotor_azimuth_<rotor>.png``
+(np at 0.75 R vs azimuth over the window).
 """
 
 from __future__ import annotations
@@ -405,9 +406,25 @@ class RotorMonitor(Observer):
             plots = run_dir / "plots"
             for rotor in self.config.rotors:
                 self._plot_ct(plots / f"rotor_CT_{rotor}.png", rotor)
+                self._plot_coefficients(plots / f"rotor_coefficients_{rotor}.png", rotor)
                 if self.loading(rotor) is not None:
                     self._plot_loading(plots / f"rotor_loading_{rotor}.png", rotor)
                 self._maybe_plot_azimuth(plots / f"rotor_azimuth_{rotor}.png", rotor)
+
+    def _plot_coefficients(self, path: Path, rotor: str) -> None:
+        """CT, CQ and the rotor speed against time (a maneuver that changes the rpm)."""
+        path.parent.mkdir(parents=True, exist_ok=True)
+        t = self.times_s
+        fig = new_figure((7.0, 6.0))
+        axes = fig.subplots(3, 1, sharex=True)
+        for ax, (q, label) in zip(axes, (("CT", "CT"), ("CQ", "CQ"), ("rpm", "rpm [rev/min]")),
+                                  strict=True):
+            ax.plot(t, self.history(rotor, q), lw=1.1)
+            ax.set_ylabel(label)
+            ax.grid(True, alpha=0.3)
+        axes[0].set_title(f"rotor {rotor}", fontsize=9)
+        axes[-1].set_xlabel("t [s]")
+        fig.savefig(path, dpi=110)
 
     def _plot_ct(self, path: Path, rotor: str) -> None:
         path.parent.mkdir(parents=True, exist_ok=True)

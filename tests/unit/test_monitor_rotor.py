@@ -181,7 +181,8 @@ def test_plots_written(tmp_path):
                          "thrust_history_csv": "data/dji9443_urans_thrust_schenk2020.csv",
                          "thrust_history_rpm": 5400}}
     _run(tmp_path, cfg)
-    for name in ("rotor_CT_rotor.png", "rotor_loading_rotor.png", "rotor_azimuth_rotor.png"):
+    for name in ("rotor_CT_rotor.png", "rotor_loading_rotor.png", "rotor_azimuth_rotor.png",
+                 "rotor_coefficients_rotor.png"):
         png = (tmp_path / "plots" / name).read_bytes()
         assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000, name
 
