@@ -214,14 +214,13 @@ class AeroEngine(Plugin):
         res = self.coupling.solve(to_s(self._t_ns), dt, state, tilts, rho=rho,
                                   rpm=self._rpm(), collective=self._collective())
         axes = wind_axes(state, u_inf_N, rho, self.config.reference_speed)
-        self._figures = vehicle_figures(self.vehicle, state, res.lattice, res.gamma, res.loads,
-                                        axes)
+        body = None
         if self.vehicle.body_drag is not None:  # the unmeshed body's parasite drag
-            f_B, m_B = body_drag_loads(self.vehicle.body_drag,
-                                       rotate_N_to_B(state.q_NB, state.v_N - u_inf_N), rho,
-                                       np.asarray(self.vehicle.reference.point_B, dtype=float))
-            self._figures["aero/force_B"] = self._figures["aero/force_B"] + f_B
-            self._figures["aero/moment_B"] = self._figures["aero/moment_B"] + m_B
+            body = body_drag_loads(self.vehicle.body_drag,
+                                   rotate_N_to_B(state.q_NB, state.v_N - u_inf_N), rho,
+                                   np.asarray(self.vehicle.reference.point_B, dtype=float))
+        self._figures = vehicle_figures(self.vehicle, state, res.lattice, res.gamma, res.loads,
+                                        axes, extra_B=body)
         self._figures.update(rotor_figures(self.vehicle, state, res.lattice, res.loads,
                                            self.coupling.blades, res.rotors,
                                            rho, u_inf_N))

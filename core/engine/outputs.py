@@ -67,8 +67,14 @@ def _coeffs(force_B, moment_B, axes: WindAxes, area, chord) -> dict[str, float]:
 
 
 def vehicle_figures(vehicle: Vehicle, state: VehicleState, lat: Lattice, gamma: np.ndarray,
-                    loads: StripLoads, axes: WindAxes) -> dict[str, np.ndarray | float]:
+                    loads: StripLoads, axes: WindAxes,
+                    extra_B: tuple[np.ndarray, np.ndarray] | None = None
+                    ) -> dict[str, np.ndarray | float]:
     """Every figure the engine publishes for the surfaces, keyed by signal name.
+
+    ``extra_B`` (force [N], moment [N*m] about the reference point, both in B) adds loads that
+    are not the lattice's (the body drag) to the vehicle's force, moment and coefficients; the
+    per-surface figures are the surfaces' own.
 
     Returns
     -------
@@ -85,6 +91,8 @@ def vehicle_figures(vehicle: Vehicle, state: VehicleState, lat: Lattice, gamma: 
     m_B = rotate_N_to_B(state.q_NB, np.cross(loads.point - ref_N, f_N))
     out: dict[str, np.ndarray | float] = {}
     F, M = f_B.sum(axis=0), m_B.sum(axis=0)
+    if extra_B is not None:
+        F, M = F + extra_B[0], M + extra_B[1]
     out["aero/force_B"] = F
     out["aero/moment_B"] = M
     for k, v in _coeffs(F, M, axes, ref.area, ref.chord).items():

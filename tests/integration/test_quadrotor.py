@@ -92,6 +92,10 @@ def test_body_drag_is_added_to_the_vehicle_loads(tmp_path):
                                atol=1e-14)
     dM = np.asarray(with_body["aero/moment_B"]) - np.asarray(without["aero/moment_B"])
     np.testing.assert_allclose(dM, 0.0, atol=1e-14)  # the drag acts at the reference point
+    # and it is in the vehicle's drag coefficient: q S CD = D (reference area 0.180956 m^2)
+    q_s = 0.5 * 1.225 * 5.0 ** 2 * 0.180956
+    assert float(with_body["aero/CD"]) - float(without["aero/CD"]) == pytest.approx(
+        0.5 * 1.225 * 5.0 * 0.012 * 5.0 / q_s, rel=1e-9)
 
 
 def test_quadrotor_mass_block():
