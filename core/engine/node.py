@@ -122,28 +122,30 @@ class AeroEngine(Plugin):
 
     def _collective(self) -> dict[str, float]:
         """Collective pitch of every rotor system at t_k [rad]: the input, else the config's."""
-        t = to_s(self._t_ns)
-        out = {}
-        for sys in self._rotor_systems():
-            name = f"vehicle/collective/{sys}"
-            out[sys] = (float(self._inputs.get(name, 0.0)) if name in self.ctx.connected
-                        else self._collective_default(sys, t))
-            if not np.isfinite(out[sys]) or abs(out[sys]) >= 0.5 * np.pi:
-                raise ValueError(f"rotor system {sys!r}: collective pitch {out[sys]} rad at "
-                                 f"t = {t:g} s (expected a finite value within +-90 deg)")
-        return out
+        return self._per_system("collective", self._collective_default,
+                                lambda v: abs(v) < 0.5 * np.pi, "collective pitch", "rad",
+                                "a finite value within +-90 deg")
 
     def _rpm(self) -> dict[str, float]:
         """Speed of every rotor system at t_k [rev/min]: the input, else the config's."""
+        return self._per_system("rpm", self._rpm_default, lambda v: v >= 0.0, "speed",
+                                "rev/min", "a finite value >= 0")
+
+    def _per_system(self, quantity: str, default, valid, what: str, unit: str,
+                    expected: str) -> dict[str, float]:
+        """``vehicle/<quantity>/<system>`` of every rotor system at t_k: the input where a
+        plugin publishes it, else ``default(system, t)``; a non-finite or invalid value is an
+        error naming the system and the time."""
         t = to_s(self._t_ns)
         out = {}
         for sys in self._rotor_systems():
-            name = f"vehicle/rpm/{sys}"
-            out[sys] = (float(self._inputs.get(name, 0.0)) if name in self.ctx.connected
-                        else self._rpm_default(sys, t))
-            if not np.isfinite(out[sys]) or out[sys] < 0.0:
-                raise ValueError(f"rotor system {sys!r}: speed {out[sys]} rev/min at "
-                                 f"t = {t:g} s (expected a finite value >= 0)")
+            name = f"vehicle/{quantity}/{sys}"
+            value = (float(self._inputs.get(name, 0.0)) if name in self.ctx.connected
+                     else default(sys, t))
+            if not (np.isfinite(value) and valid(value)):
+                raise ValueError(f"rotor system {sys!r}: {what} {value} {unit} at t = {t:g} s "
+                                 f"(expected {expected})")
+            out[sys] = value
         return out
 
     def resources(self):
