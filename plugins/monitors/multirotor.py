@@ -157,16 +157,17 @@ class MultirotorMonitor(Observer):
         self._mass = (self.config.mass if self.config.mass is not None
                       else float(ctx.resources[MASS.name].mass))
         self._t: list[float] = []
-        self._rows: dict[str, list] = {}
+        # watched signal -> samples; a missing sample is NaN of the signal's shape
+        self._rows: dict[str, list] = {name: [] for name in self.spec_names()}
+        self._missing = {name: np.full(3, math.nan) if name in STATE else math.nan
+                         for name in self._rows}
 
     def observe(self, snap: Snapshot) -> None:
         vals = snap.values
         self._t.append(to_s(snap.t_ns))
-        for name in self.spec_names():
+        for name, rows in self._rows.items():
             v = vals.get(name)
-            self._rows.setdefault(name, []).append(
-                np.array(v, dtype=float) if v is not None else np.full(3, math.nan)
-                if name in STATE else math.nan)
+            rows.append(np.array(v, dtype=float) if v is not None else self._missing[name])
 
     def spec_names(self) -> list[str]:
         """Every watched signal name."""
