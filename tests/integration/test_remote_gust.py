@@ -11,25 +11,19 @@ from __future__ import annotations
 import importlib
 import os
 import signal
-import socket
 import subprocess
 import sys
 import threading
 from pathlib import Path
 
 import pytest
+from processes import free_port, stop
 
 from vortexhub.simulation import Simulation
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "examples" / "gust_peer.py"
 STEPS = ["run.steps=6"]
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def start_peer(port: int, key: str) -> subprocess.Popen:
@@ -57,13 +51,7 @@ def test_remote_gust_equals_the_local_model(tmp_path):
             f"plugins.gust.config.connect=[tcp/127.0.0.1:{port}]"],
             out=tmp_path / "remote").run()
     finally:
-        if proc.poll() is None:
-            os.kill(proc.pid, signal.SIGTERM)
-        try:
-            proc.wait(10)
-        except subprocess.TimeoutExpired:
-            os.kill(proc.pid, signal.SIGKILL)
-            proc.wait(10)
+        stop(proc)
     sys.path.insert(0, str(EXAMPLE.parent))
     try:
         importlib.import_module("gust_peer")  # imported: `use: gust_peer:GustModel` may load it

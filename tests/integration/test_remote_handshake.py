@@ -11,11 +11,11 @@ travel as raw float64 bytes).
 from __future__ import annotations
 
 import contextlib
-import socket
 import time
 
 import numpy as np
 import pytest
+from processes import free_port
 
 from vortexhub.adapters.zenoh import SessionConfig
 from vortexhub.core.bus import Plugin, PluginSpec, Signal
@@ -24,12 +24,6 @@ from vortexhub.remote import PeerServer
 from vortexhub.simulation import Simulation
 
 MODULE = __name__
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 class Integrator(Plugin):

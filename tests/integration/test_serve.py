@@ -11,15 +11,13 @@ The service process is stopped by its PID in a finally.
 from __future__ import annotations
 
 import json
-import os
-import signal
-import socket
 import subprocess
 import sys
 import time
 
 import pytest
 import yaml
+from processes import free_port, stop
 
 from vortexhub.core.config import ConfigError
 from vortexhub.core.config.loader import configs_root
@@ -27,12 +25,6 @@ from vortexhub.runner import check
 from vortexhub.serve_client import ServiceClient, ServiceReplyError
 
 SETS = ["run.steps=6", "plugins.vtk.enabled=false"]
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 @pytest.fixture(scope="module")
@@ -52,13 +44,7 @@ def service(tmp_path_factory):
     finally:
         if client is not None:
             client.close()
-        if proc.poll() is None:
-            os.kill(proc.pid, signal.SIGTERM)
-        try:
-            proc.wait(30)
-        except subprocess.TimeoutExpired:
-            os.kill(proc.pid, signal.SIGKILL)
-            proc.wait(10)
+        stop(proc, wait_s=30)
 
 
 def still_up(client: ServiceClient) -> None:

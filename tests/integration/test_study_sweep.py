@@ -18,7 +18,6 @@ import csv
 import json
 import os
 import shutil
-import socket
 import subprocess
 import sys
 import textwrap
@@ -26,6 +25,7 @@ import time
 from pathlib import Path
 
 import pytest
+from processes import free_port, stop
 from typer.testing import CliRunner
 
 from vortexhub.cli import app
@@ -159,22 +159,6 @@ def test_a_failing_case_is_recorded_and_the_rest_complete(tmp_path):
     assert "1/3 cases finished, 2 failed" in res.output
 
 
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def stop(proc: subprocess.Popen) -> None:
-    if proc.poll() is None:
-        proc.terminate()
-        try:
-            proc.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait(timeout=20)
-
-
 def test_external_scheduler_matches_single_runs(tmp_path):
     dask = shutil.which("dask", path=os.path.dirname(sys.executable)) or shutil.which("dask")
     if dask is None:
@@ -213,7 +197,7 @@ def test_external_scheduler_matches_single_runs(tmp_path):
         assert by_file.ok and by_file.where.startswith(str(sched_file))
     finally:
         for proc in reversed(procs):
-            stop(proc)
+            stop(proc, wait_s=20)
         log.close()
     singles = single_runs(tmp_path, study_file)
     assert_same_figures(by_file.rows, singles, ["ring_speed", "enstrophy", "impulse_drift"])
