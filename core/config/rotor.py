@@ -51,6 +51,7 @@ reports a broken rotor file at the ``file`` key, with the file and line.
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import replace
 from typing import Literal
@@ -361,18 +362,33 @@ class RotorSystemConfig(StrictModel):
     @field_validator("rpm")
     @classmethod
     def _not_negative(cls, v):
-        low = None
-        if isinstance(v, Constant):
-            low = v.value_
-        elif isinstance(v, Table):
-            low = min(v.values)
-        elif isinstance(v, Ramp):
-            low = min(v.start, v.end)
-        elif isinstance(v, Step):
-            low = min(v.before, v.after)
-        elif isinstance(v, Sine):
-            low = v.offset - abs(v.amplitude)
+        low = _range(v)[0]
         if low is not None and low < 0:
             raise ValueError(f"rpm must be >= 0 [rev/min] (the sense is the rotor's), got a "
                              f"minimum of {low:g}")
         return v
+
+    @field_validator("collective")
+    @classmethod
+    def _within_90_deg(cls, v):
+        low, high = _range(v)
+        if low is not None and max(abs(low), abs(high)) >= 0.5 * math.pi:
+            raise ValueError(f"collective must stay within +-90 deg (+-1.5708 rad), got "
+                             f"{low:g} .. {high:g} rad")
+        return v
+
+
+def _range(fn) -> tuple[float | None, float | None]:
+    """(min, max) of a constant, table, ramp, step or sine time function; (None, None) for the
+    other kinds (checked at run time)."""
+    if isinstance(fn, Constant):
+        return fn.value_, fn.value_
+    if isinstance(fn, Table):
+        return min(fn.values), max(fn.values)
+    if isinstance(fn, Ramp):
+        return min(fn.start, fn.end), max(fn.start, fn.end)
+    if isinstance(fn, Step):
+        return min(fn.before, fn.after), max(fn.before, fn.after)
+    if isinstance(fn, Sine):
+        return fn.offset - abs(fn.amplitude), fn.offset + abs(fn.amplitude)
+    return None, None

@@ -75,6 +75,18 @@ def test_nan_and_negative_rpm_refused():
         "got a minimum of -5")
 
 
+def test_a_collective_beyond_90_deg_refused():
+    """The engine refuses |collective| >= 90 deg at run time; a constant, table, ramp, step or
+    sine collective that reaches it is refused at load (check OK means the run starts)."""
+    assert RotorSystemConfig.model_validate({"collective": "5deg"}).collective.value(0.0) == \
+        pytest.approx(np.radians(5.0))
+    assert problems(RotorSystemConfig, {"collective": "100deg"})[0].endswith(
+        "collective must stay within +-90 deg (+-1.5708 rad), got 1.74533 .. 1.74533 rad")
+    assert problems(RotorSystemConfig, {"collective": {"type": "sine", "amplitude": 1.0,
+                                                       "frequency": 1.0, "offset": 0.8}})[0] \
+        .endswith("got -0.2 .. 1.8 rad")
+
+
 def test_nan_in_a_rotor_value_refused():
     assert problems(RotorConfig, {"file": str(DATA / "dji9443" / "DJI9443.csv"), **PLACE,
                                   "collective_deg": float("nan")}) == [
