@@ -1,6 +1,15 @@
 """``vortexhub resume RUN_DIR`` (issue 18, item 7): the figures of a resumed run equal an
-uninterrupted run's, bit for bit (reference: the same scenario run once, straight through);
-a folder without a checkpoint, or with a file that is not one, is exit 2 and one line."""
+uninterrupted run's, bit for bit (reference: the same scenario run once, straight through,
+with the same overrides; tolerance none: ``==`` on every figure of ``summary.json``);
+a folder without a checkpoint, or with a file that is not one, is exit 2 and one line.
+
+The cases: ``freefall`` (JSBSim alone), ``vortex_ring`` (the VPM alone), ``swept_wing`` (the
+engine with its lattice, wake and FMM evaluator, the monitors' reference comparison),
+``glider_freeflight`` (engine and JSBSim in a loop, released into free flight at tick 2 so
+that JSBSim's restored state drives the engine after the checkpoint) and
+``aeroelastic_wing`` (engine and an FMI 3 FMU through a delayed connection: the FMU state and
+the delay line cross the checkpoint). A few engine steps each, the checkpoint between ticks
+that the later figures depend on (the particle count grows every step)."""
 
 from __future__ import annotations
 
@@ -14,10 +23,16 @@ from vortexhub.cli import app
 runner = CliRunner()
 
 
-@pytest.mark.parametrize("case, steps, every", [("freefall", 100, 40), ("vortex_ring", 6, 4)])
-def test_resume_gives_the_uninterrupted_figures(tmp_path, case, steps, every):
+CASES = [("freefall", 100, 40, []), ("vortex_ring", 6, 4, []), ("swept_wing", 6, 4, []),
+         ("glider_freeflight", 8, 5, ["plugins.fdm.config.release_time=0.016"]),
+         ("aeroelastic_wing", 6, 4, [])]
+
+
+@pytest.mark.parametrize("case, steps, every, sets", CASES, ids=[c[0] for c in CASES])
+def test_resume_gives_the_uninterrupted_figures(tmp_path, case, steps, every, sets):
     first = tmp_path / "run"
-    done = runner.invoke(app, ["run", case, "-q", "--set", f"run.steps={steps}",
+    extra = [a for s in sets for a in ("--set", s)]
+    done = runner.invoke(app, ["run", case, "-q", "--set", f"run.steps={steps}", *extra,
                                "--checkpoint-every", str(every), "--out", str(first)])
     assert done.exit_code == 0, done.output
     resumed = runner.invoke(app, ["resume", str(first), "-q"])
