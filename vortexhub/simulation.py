@@ -24,12 +24,16 @@ What a run does, in order::
 A ``KeyboardInterrupt`` during :meth:`Simulation.run` still finalizes every plugin and writes
 ``summary.json`` with status ``FAILED`` and reason ``interrupted``; SIGTERM (``kill``,
 ``timeout``, batch schedulers) does the same with reason ``terminated by SIGTERM`` (exit code
-143). ``run.log`` exists from the start. A plugin call past its deadline ends the run FAILED
-naming plugin, method and tick; one stuck in native code past the deadline and the grace gets
-a FAILED ``summary.json`` and a closed log from the watchdog, which then ends the process
-(exit 1). A write failure (disk full, permissions) ends the run FAILED; ``summary.json`` is
-written through a temporary file and a rename, never truncated. The CLI's ``vortexhub run``
-is ``Simulation(...).run(progress)``.
+143). With ``checkpoint_every``, the first SIGINT/SIGTERM lets the tick in progress complete
+(up to :data:`STOP_GRACE_S` of wall time) and writes a final ``checkpoint.pkl`` of the next
+tick before stopping, so ``vortexhub resume`` continues from the last completed tick; a second
+signal, or a call still running after the grace, stops at once as without checkpoints (the
+checkpoint on disk is then the latest periodic one). ``run.log`` exists from the start. A
+plugin call past its deadline ends the run FAILED naming plugin, method and tick; one stuck in
+native code past the deadline and the grace gets a FAILED ``summary.json`` and a closed log
+from the watchdog, which then ends the process (exit 1). A write failure (disk full,
+permissions) ends the run FAILED; ``summary.json`` is written through a temporary file and a
+rename, never truncated. The CLI's ``vortexhub run`` is ``Simulation(...).run(progress)``.
 """
 
 from __future__ import annotations
@@ -62,11 +66,14 @@ from vortexhub.rundir import (
     write_summary,
 )
 
-__all__ = ["CHECKPOINT_FILE", "Simulation", "build_bus"]
+__all__ = ["CHECKPOINT_FILE", "STOP_GRACE_S", "Simulation", "build_bus"]
 
 Progress = Callable[[int, int, Mapping[str, np.ndarray]], None]
 CHECKPOINT_FILE = "checkpoint.pkl"
 SIGTERM_REASON = "terminated by SIGTERM"
+STOP_GRACE_S = 5.0
+"""[s] wall time a signalled run with checkpoints waits for the tick in progress to complete
+(then a final checkpoint); past it the signal is delivered again and stops the call."""
 
 
 class _Terminated(BaseException):  # noqa: N818 - like KeyboardInterrupt, not an Exception
@@ -180,6 +187,8 @@ class Simulation:
         self._log: RunLog | None = None
         self._wall0 = 0.0
         self._started = ""
+        self._stop_asked: str | None = None  # a signal's reason, while the tick completes
+        self._grace: threading.Timer | None = None
 
     # ------------------------------------------------------------------ clock and values
     @property
@@ -254,7 +263,9 @@ class Simulation:
             if self.bus.done:
                 break
             self.bus.step()
-            if self.checkpoint_every and self.bus.tick % self.checkpoint_every == 0 \
+            if self._stop_asked is not None:
+                self._final_checkpoint()
+            elif self.checkpoint_every and self.bus.tick % self.checkpoint_every == 0 \
                     and not self.bus.done:
                 self.save_checkpoint()
         return self.t
@@ -303,6 +314,11 @@ class Simulation:
 
         def handler(signum, frame):
             reason = SIGTERM_REASON if signum == signal.SIGTERM else "interrupted"
+            if self.checkpoint_every and self._stop_asked is None and self.result is None \
+                    and not self.bus.done:  # let the tick complete: a final checkpoint
+                self._stop_asked = reason
+                self._arm_grace(signum)
+                return
             where = self.bus.watchdog.current()
             if where is not None and self.result is None and self.bus.specs[
                     where[0]].role.value == "participant":
@@ -314,7 +330,37 @@ class Simulation:
         self._old_handlers = {s: signal.signal(s, handler)
                               for s in (signal.SIGINT, signal.SIGTERM)}
 
+    def _arm_grace(self, signum: int) -> None:
+        """Deliver ``signum`` again after :data:`STOP_GRACE_S` if the run is still going (a
+        call that does not return: the handler then stops it as without checkpoints)."""
+        def again() -> None:
+            if self._old_handlers is not None and self.result is None:
+                os.kill(os.getpid(), signum)
+
+        self._grace = threading.Timer(STOP_GRACE_S, again)
+        self._grace.daemon = True
+        self._grace.start()
+
+    def _final_checkpoint(self) -> None:
+        """After a signal: the tick completed, so checkpoint the next one and stop the run."""
+        if self._grace is not None:
+            self._grace.cancel()
+        if self.bus.done:  # the run ended with this tick anyway, or the grace ran out
+            return
+        log = logging.getLogger("vortexhub")
+        try:
+            path = self.save_checkpoint()
+            log.warning("%s: stopped after tick %d; final checkpoint %s (vortexhub resume "
+                        "%s continues from tick %d)", self._stop_asked, self.bus.tick - 1,
+                        path, self.run_dir, self.bus.tick)
+        except Exception as exc:  # noqa: BLE001 - the stop matters more; the old file stays
+            log.error("%s: final checkpoint not written: %s: %s", self._stop_asked,
+                      type(exc).__name__, exc)
+        self.bus.interrupt(self._stop_asked)
+
     def _restore_signals(self) -> None:
+        if self._grace is not None:
+            self._grace.cancel()
         for s, old in (getattr(self, "_old_handlers", None) or {}).items():
             signal.signal(s, old)
         self._old_handlers = None
