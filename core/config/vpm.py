@@ -8,7 +8,8 @@ vpm:
   viscous: core_spreading        # inviscid | core_spreading | pse
   nu: 1.5e-5                     # kinematic viscosity [m^2/s]
   relaxation: pedrizzetti        # pedrizzetti | pedrizzetti_corrected | none
-  rlxf: 0.3
+  rlxf: 0.3                      # factor per application (per step), or instead:
+  # relax_rate: 142.67           # [1/s]: factor 1 - exp(-rate·relax_every·dt), the same per s
   integrator: rk3                # rk3 (Williamson low-storage) | euler
   evaluator: {mode: auto, accuracy: 1.0e-4}
 ```
@@ -18,6 +19,7 @@ The equations and the meaning of each choice are in ``docs/theory_vpm.md``.
 
 from __future__ import annotations
 
+import math
 from typing import Any, Literal
 
 from pydantic import Field, model_validator
@@ -79,9 +81,16 @@ class VPMSettings(StrictModel):
     relaxation : {"pedrizzetti", "pedrizzetti_corrected", "none"}
         Relaxation of Γ towards the local vorticity (divergence cleaning).
     rlxf : float
-        Relaxation factor (0, 1].
+        Relaxation factor per application (0, 1]: a rate per step, so halving the step doubles
+        the relaxation per unit time.
     relax_every : int
         Relax every this many steps.
+    relax_rate : float, optional
+        Relaxation rate per unit time k [1/s], instead of ``rlxf``: each application (every
+        ``relax_every`` steps of ``dt``) uses the factor ``1 - exp(-k · relax_every · dt)``,
+        the exact step of dΓ/dt = -k (Γ - |Γ| ω̂), so the relaxation over a second is the same
+        at any step. ``rlxf`` r at a step dt is ``k = -ln(1 - r)/dt`` (0.3 at 2.5 ms: 142.67).
+        Giving both, or a rate with ``relaxation: none``, is an error.
     integrator : {"rk3", "euler"}
         Williamson's low-storage third-order Runge–Kutta, or forward Euler.
     max_particles : int
@@ -106,6 +115,7 @@ class VPMSettings(StrictModel):
     relaxation: Literal["pedrizzetti", "pedrizzetti_corrected", "none"] = "pedrizzetti"
     rlxf: float = Field(default=0.3, gt=0.0, le=1.0)
     relax_every: int = Field(default=1, ge=1)
+    relax_rate: float | None = Field(default=None, gt=0.0)
     integrator: Literal["rk3", "euler"] = "rk3"
     max_particles: int = Field(default=2_000_000, ge=1)
     blowup_growth: float = Field(default=10.0, gt=1.0)
@@ -131,4 +141,29 @@ class VPMSettings(StrictModel):
             raise ValueError(f"evaluator.precision: 'float32' exists for the kernels "
                              f"'gaussian_erf' and 'singular' only, not {self.kernel!r}; use "
                              "'auto' or 'float64'")
+        if self.relax_rate is not None:
+            if "rlxf" in self.model_fields_set:
+                raise ValueError("rlxf (a factor per step) and relax_rate (a rate per second) "
+                                 "both given: keep one (rlxf r at step dt is relax_rate = "
+                                 "-ln(1 - r)/dt)")
+            if self.relaxation == "none":
+                raise ValueError("relax_rate given with relaxation: 'none': remove relax_rate, "
+                                 "or choose a relaxation")
         return self
+
+    def relax_factor(self, dt_s: float) -> float:
+        """Relaxation factor of one application after steps of ``dt_s`` [s] [1].
+
+        Parameters
+        ----------
+        dt_s : float
+            The step [s].
+
+        Returns
+        -------
+        float
+            ``rlxf``, or given ``relax_rate`` k, ``1 - exp(-k · relax_every · dt_s)``.
+        """
+        if self.relax_rate is None:
+            return self.rlxf
+        return -math.expm1(-self.relax_rate * self.relax_every * dt_s)

@@ -9,7 +9,8 @@ Step algorithm (``VPMSolver.step(dt, t)``), one call per engine step:
    (``equations.rates``, plus PSE when chosen) for the free particles, update the registers
    q ← a q + dt f, y ← y + b q. Static particles keep x, Γ, σ.
 2. Relaxation every ``relax_every`` steps: re-evaluate ∇u at the new positions and relax Γ
-   towards ω (FLOWVPM does the same extra evaluation after its RK3 step).
+   towards ω (FLOWVPM does the same extra evaluation after its RK3 step), with ``rlxf`` or,
+   given ``relax_rate``, the factor of that rate over the interval (``relax_factor(dt)``).
 3. Core spreading: when max σ of the free particles exceeds β σ₀, reset every free core to
    σ₀ and re-fit Γ (RBF, ``viscous.rbf_refit``).
 4. Blow-up check: any non-finite x, Γ, σ, or max|Γ| grown by more than ``blowup_growth`` in
@@ -157,7 +158,7 @@ class VPMSolver:
                 self._euler(dt_s, t0)
             else:
                 self._rk3(dt_s, t0)
-            self._after_step(t0 + dt_s)
+            self._after_step(t0 + dt_s, dt_s)
         f.meta["step"] = float(self.step_count + 1)
         f.meta["t_s"] = t0 + dt_s
         self._check(gmax0)
@@ -191,12 +192,13 @@ class VPMSolver:
             f.gamma[free] += b * qg[free]
             f.sigma[free] += b * qs[free]
 
-    def _after_step(self, t1):
+    def _after_step(self, t1, dt):
         f = self.field
         s = self.settings
         if s.relaxation != "none" and (self.step_count + 1) % s.relax_every == 0:
             self._evaluate_field(t1)
-            equations.relax(f.static, f.gamma, f.J, s.rlxf, s.relaxation == "pedrizzetti_corrected")
+            equations.relax(f.static, f.gamma, f.J, s.relax_factor(dt),
+                            s.relaxation == "pedrizzetti_corrected")
         self.last_reset_info = None
         if s.viscous == "core_spreading":
             free = ~f.static
