@@ -54,6 +54,9 @@ def resume_command(
         typer.echo(f"resume: {ckpt}: not a readable vortexhub checkpoint "
                    f"({type(exc).__name__}: {exc})", err=True)
         raise typer.Exit(EXIT_CONFIG) from None
+    from vortexhub.rundir import remove_scratch
+
+    remove_scratch(run_dir)  # what the stopped run left in its scratch folder
     out = out if out is not None else Path(f"{Path(run_dir)}-from-{tick}")
     run(source, out=out, set_=overrides, quiet=quiet, checkpoint_every=checkpoint_every,
         restart=ckpt, force=False)

@@ -5,7 +5,10 @@ merged from every plugin's ``summary()``), ``steps``, ``t_end_s``, ``wall_s``, `
 ``reason``, ``plugins`` (status and message of each), ``errors``, ``run_dir``, ``started_utc``
 and ``vortexhub_version``. A figure key given by two plugins keeps the first plugin's value
 under the bare key and the later one as ``<plugin>/<key>``. Values are made JSON-safe (numpy
-scalars to numbers, arrays to lists, NaN and infinities to null).
+scalars to numbers, arrays to lists, NaN and infinities to null). ``.tmp/`` is the run's
+scratch folder (unzipped FMUs, an isolated plugin's temporary files), removed when the run
+ends; what a killed run left there stays inside its folder until ``vortexhub resume`` (or a
+``--force`` run into the folder) removes it.
 """
 
 from __future__ import annotations
@@ -15,6 +18,7 @@ import json
 import logging
 import math
 import os
+import shutil
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -24,10 +28,11 @@ import numpy as np
 
 import vortexhub
 from vortexhub.core.bus import Bus, RunReport, Status
+from vortexhub.core.bus.plugin import SCRATCH_DIR
 from vortexhub.core.config import ConfigError, ConfigProblem, Scenario
 
 __all__ = ["RunResult", "RunLog", "check_out_dir", "collect_figures", "json_safe", "make_run_dir",
-           "summary_of", "write_summary"]
+           "remove_scratch", "summary_of", "write_summary"]
 
 
 @dataclass
@@ -101,6 +106,13 @@ def check_out_dir(out: str | Path, force: bool = False) -> None:
                                     "writable by this user")
     if parent.exists() and not parent.is_dir():
         raise _folder_problem(path, f"cannot be created: {parent} is a file, not a folder")
+
+
+def remove_scratch(run_dir: str | Path | None) -> None:
+    """Remove the run folder's scratch folder ``.tmp/`` (``core.bus.plugin.scratch_dir``: the
+    unzipped FMUs, an isolated plugin's temporary files), if there is one; errors ignored."""
+    if run_dir is not None:
+        shutil.rmtree(Path(run_dir) / SCRATCH_DIR, ignore_errors=True)
 
 
 def make_run_dir(name: str, out: str | Path | None = None, root: str | Path = "runs",

@@ -62,6 +62,7 @@ from vortexhub.rundir import (
     check_out_dir,
     collect_figures,
     make_run_dir,
+    remove_scratch,
     summary_of,
     write_summary,
 )
@@ -243,6 +244,7 @@ class Simulation:
         self.run_dir = make_run_dir(self.scenario.name, self.out, self.runs_root,
                                     force=self.force)
         self.bus.run_dir = self.run_dir
+        remove_scratch(self.run_dir)  # what a killed run left here (--force)
         self._log = RunLog(self.run_dir)
         logging.getLogger("vortexhub").info("run started: case %s, %d steps of %g s, plugins "
                                             "%s", self.scenario.case, self.bus.steps, self.dt,
@@ -432,6 +434,7 @@ class Simulation:
                 summary.update(status="FAILED", errors=[*summary["errors"], why])
         finally:
             self._restore_signals()
+            remove_scratch(self.run_dir)
             self._log.close()
         self.result = RunResult(self.run_dir, report, summary)
         return self.result

@@ -14,7 +14,9 @@ A call waits in slices of 0.1 s (so that Ctrl-C and SIGTERM reach the waiting pa
 per-tick call (``set_inputs``, ``get_outputs``, ``do_step``) at most the plugin's deadline, then
 the child is killed (``setup``, which starts an interpreter and imports, has none). The child
 gets the parent's ``sys.path`` (a scenario-folder plugin module imports there too) and the
-setup context without its logger (it logs to its own stderr). Not carried: ``checkpoint()`` /
+setup context without its logger (it logs to its own stderr); its temporary files
+(:mod:`tempfile`) go to ``<run>/.tmp/<name>.process/``, so a killed child leaves them inside
+the run folder, whose end removes them. Not carried: ``checkpoint()`` /
 ``restore()`` (an isolated plugin cannot be checkpointed; ``--checkpoint-every`` refuses it)
 and observers (participants only). Cost: one pickled round trip per call (0.6 ms measured here:
 the free fall's JSBSim 0.9 -> 2.7 ms per tick for three calls, same figures, on a loaded 2-core
@@ -33,7 +35,7 @@ import traceback
 from typing import Any
 
 from vortexhub.core.bus.deadline import FatalPluginError
-from vortexhub.core.bus.plugin import Plugin, PluginSpec, SetupContext
+from vortexhub.core.bus.plugin import Plugin, PluginSpec, SetupContext, scratch_dir
 from vortexhub.core.bus.status import Terminate
 
 __all__ = ["IsolatedPluginError", "IsolatedProcessError", "ProcessPlugin"]
@@ -68,9 +70,13 @@ def _child(conn, paths: list[str], payload: bytes,
         try:
             if method == "setup":
                 import logging
+                import tempfile
 
                 args = (SetupContext(**{**args[0], "log": logging.getLogger(
                     f"vortexhub.{name}")}),)
+                scratch = scratch_dir(args[0].run_dir, f"{name}.process")  # in the run
+                if scratch is not None:
+                    tempfile.tempdir = str(scratch)
             result = getattr(plugin, method)(*args)
             conn.send(("ok", result))
         except Terminate as exc:

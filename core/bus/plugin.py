@@ -36,6 +36,7 @@ The rules of the protocol (the scheduler, :mod:`vortexhub.core.bus.scheduler`, e
 from __future__ import annotations
 
 import logging
+import shutil
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from enum import StrEnum
@@ -47,6 +48,27 @@ import numpy as np
 from vortexhub.core.bus.resource import Resource
 from vortexhub.core.bus.signal import Signal
 from vortexhub.core.bus.status import Status
+
+SCRATCH_DIR = ".tmp"
+"""A run folder's scratch folder (:func:`scratch_dir`), removed when the run ends."""
+
+
+def scratch_dir(run_dir: Path | None, owner: str) -> Path | None:
+    """A fresh temporary folder for ``owner`` (a plugin name): ``<run_dir>/.tmp/<owner>``, as
+    an absolute path (``ctx.run_dir`` of the plugin's :class:`SetupContext`).
+
+    Extracted FMUs and other scratch files go here instead of the system's temporary folder:
+    the run removes ``<run_dir>/.tmp`` when it ends, and what a killed run left stays inside
+    its own folder (``vortexhub resume`` removes it). None without a run folder (then use
+    :mod:`tempfile` and clean up in ``finalize``).
+    """
+    if run_dir is None:
+        return None
+    path = Path(run_dir).absolute() / SCRATCH_DIR / owner  # absolute: fmpy may chdir
+    if path.exists():
+        shutil.rmtree(path, ignore_errors=True)
+    path.mkdir(parents=True)
+    return path
 
 
 class Role(StrEnum):

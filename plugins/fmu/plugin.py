@@ -2,7 +2,9 @@
 
 Per tick (the bus's master algorithm; FMI co-simulation's set-inputs / do-step / get-outputs)::
 
-    setup:       build a shipped FMU if needed; instantiate; check step == period * dt
+    setup:       build a shipped FMU if needed; unzip it into <run>/.tmp/<plugin>/ (the run
+                 folder's scratch, removed at finalize and at the run's end); instantiate;
+                 check step == period * dt
     initialize:  setupExperiment(t0, tolerance) -> start values (initial approx)
                  -> enterInitializationMode -> the other start values -> exitInitializationMode
     set_inputs:  fmu_input = scale * bus[index] + offset        (set on the FMU at once)
@@ -25,14 +27,17 @@ from __future__ import annotations
 
 import functools
 import logging
+import shutil
 from collections.abc import Mapping
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
 from vortexhub.adapters.fmi import FMU, FMIError
 from vortexhub.adapters.fmi_model import INTEGER_TYPES, REAL_TYPES
 from vortexhub.core.bus import Plugin, PluginSpec, SetupContext, Signal, Status
+from vortexhub.core.bus.plugin import scratch_dir
 from vortexhub.core.signals import frame_of
 from vortexhub.plugins.fmu import checks, units
 from vortexhub.plugins.fmu.build import resolve_fmu
@@ -179,6 +184,13 @@ class FMUPlugin(Plugin):
                         "confirm the step, or set the period", cfg.fmu, default,
                         self.step_ns / 1e9, ctx.period, ctx.dt_ns / 1e9)
         path = resolve_fmu(cfg.fmu, cfg.shipped_version) if cfg.path is None else cfg.path
+        self._scratch = scratch_dir(ctx.run_dir, self.name)
+        if self._scratch is not None and Path(path).is_file():  # unzipped in the run folder
+            import zipfile
+
+            with zipfile.ZipFile(path) as zf:  # member names kept inside the folder
+                zf.extractall(self._scratch / "fmu")
+            path = self._scratch / "fmu"
         self.fmu = FMU(path, cfg.instance_name or self.name, logger=ctx.log.getChild("fmu"),
                        logging_on=cfg.logging_on)
         info = self.fmu.info
@@ -348,6 +360,7 @@ class FMUPlugin(Plugin):
         ``fmiXTerminate``.
         """
         if self.fmu is None:
+            self._remove_scratch()
             return
         try:
             if self._failed is not None:
@@ -360,8 +373,17 @@ class FMUPlugin(Plugin):
             if self._initialized and self._failed is None:
                 self.fmu.terminate()
         finally:
-            self.fmu.free()
-            self.fmu = None
+            try:
+                self.fmu.free()
+            finally:
+                self.fmu = None
+                self._remove_scratch()
+
+    def _remove_scratch(self) -> None:
+        """The FMU unzipped into the run folder's scratch folder, removed (idempotent)."""
+        scratch, self._scratch = getattr(self, "_scratch", None), None
+        if scratch is not None:
+            shutil.rmtree(scratch, ignore_errors=True)
 
     # ------------------------------------------------------------------ checkpoints
     def checkpoint(self) -> dict:
