@@ -3,12 +3,15 @@
 Each function returns the problems it finds, one line each, worded for ``vortexhub check``;
 :func:`vortexhub.plugins.fmu.config.check_config` collects them. What the bus cannot carry
 (String, Binary, Clock) is refused here, before the run, as are start values the FMU does not
-let a master set and a step that is not ``period * run.dt``.
+let a master set, a step that is not ``period * run.dt`` and a ``.fmu`` without the shared
+library of this platform.
 """
 
 from __future__ import annotations
 
 import difflib
+import zipfile
+from pathlib import Path
 from typing import Any
 
 from vortexhub.adapters.fmi_model import BUS_TYPES, INTEGER_TYPES, REAL_TYPES, ModelInfo, Variable
@@ -23,6 +26,30 @@ def version(cfg: Any, info: ModelInfo, shipped: tuple | dict) -> list[str]:
     return [f"fmi_version: {cfg.fmi_version} but {cfg.fmu} is an FMI {info.fmi_version}.0 FMU "
             "(fmi_version chooses the variant of a shipped FMU; for a .fmu file leave it out "
             "or give the file's version)"]
+
+
+def binary(path: Path, info: ModelInfo) -> list[str]:
+    """A ``.fmu`` must hold the shared library this platform loads: FMI 2
+    ``binaries/<platform>/<model>.so`` (``linux64``), FMI 3 ``binaries/<tuple>/<model>.so``
+    (``x86_64-linux``), fmpy's names and extension. The problem names the missing member and
+    the platforms the FMU has."""
+    from fmpy import platform, platform_tuple, sharedLibraryExtension
+
+    folder = platform if info.fmi_version == 2 else platform_tuple
+    want = f"binaries/{folder}/{info.model_identifier}{sharedLibraryExtension}"
+    try:
+        with zipfile.ZipFile(path) as zf:
+            names = zf.namelist()
+    except (OSError, zipfile.BadZipFile) as exc:
+        return [f"fmu: cannot read {path}: {exc}"]
+    if want in names:
+        return []
+    parts = [n.split("/") for n in names if n.startswith("binaries/")]
+    has = sorted({p[1] for p in parts if len(p) >= 3 and p[1] and p[2]})
+    source = any(n.startswith("sources/") and not n.endswith("/") for n in names)
+    return [f"fmu: {path.name} has no binary for this platform ({folder}): {want} is missing; "
+            f"its platforms: {', '.join(has) or 'none'}"
+            + (f" (it ships sources/: build them for {folder})" if source else "")]
 
 
 def mapping(key: str, entry: Any, var: Variable) -> str | None:

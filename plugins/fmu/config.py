@@ -236,12 +236,12 @@ def check_config(cfg: FMUConfig, dt: float | None = None,
                  period: int | None = None) -> list[str]:
     """Every problem of ``cfg`` against the FMU's model description, one line each.
 
-    Checks: the file exists and is an FMI 2/3 co-simulation FMU (``fmi_version``, if given
-    with a path, must be its version); every mapped name is an input, output or parameter of
-    the FMU (closest names suggested) of a type the bus carries; units agree; start values
-    are settable and fit type and shape; no bus signal (component) is written twice; vector
-    components are inside the shape; with the run's ``dt`` and the plugin's ``period``, the
-    step (and the FMU's default step) against ``period * dt``.
+    Checks: the file exists and is an FMI 2/3 co-simulation FMU (``fmi_version``, if given with
+    a path, must be its version) with the shared library of this platform; every mapped name is
+    an input, output or parameter of the FMU (closest names suggested) of a type the bus
+    carries; units agree; start values are settable and fit type and shape; no bus signal
+    (component) is written twice; vector components are inside the shape; with the run's ``dt``
+    and the plugin's ``period``, the step (and the FMU's default step) against ``period * dt``.
     """
     if cfg.fmu not in SHIPPED:
         path = cfg.path
@@ -252,6 +252,8 @@ def check_config(cfg: FMUConfig, dt: float | None = None,
     except Exception as exc:  # noqa: BLE001 - any unreadable FMU is one config problem
         return [f"fmu: cannot read the model description of {cfg.fmu}: {exc}"]
     problems: list[str] = checks.version(cfg, info, SHIPPED)
+    if cfg.fmu not in SHIPPED:  # a shipped FMU is built for this platform at setup
+        problems += checks.binary(cfg.path, info)
     inputs, outputs = info.names("input"), info.names("output")
     for key, entries, allowed, kind, to_fmu in (("inputs", cfg.inputs, inputs, "input", True),
                                                 ("outputs", cfg.outputs, outputs, "output",
