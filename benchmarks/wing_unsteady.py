@@ -6,7 +6,8 @@ Theodorsen (issue 13 item 4, docs/theory_wing.md "Unsteady lift").
 - Pitching about the quarter chord, α = 2° sin ωt at k = ω c / (2V) = 0.2 (AR 20, 40 uniform
   elements, V dt = c/4, 1.5 cycles; amplitude and phase of the last cycle) against Theodorsen.
 
-Each for ``engine.lattice.unsteady`` ``added_mass`` (the default ``auto`` for one panel) and
+Each for ``engine.lattice.unsteady`` ``lumped`` (the default ``auto`` for one panel: the apparent
+mass of the motion plus the lead ρ (c/10) dΓ/dt), ``added_mass`` (the apparent mass alone) and
 ``ring`` (the (3c/4) dΓ/dt term), in the engine (particle wake) and in the UVLM below: the same
 lumped vortex (bound vortex at c/4, control point at 3c/4, closed rings with the rear segment
 on the trailing edge) with a flat ring wake convected rigidly with the freestream (Katz &
@@ -99,8 +100,10 @@ def uvlm(alpha_fn, ar, n, dt, n_steps, pivot=0.25, unsteady="added_mass", rho=1.
         f = rho * g[:, None] * np.cross(v_loc, q[1:] - q[:-1])
         f_kj = f.sum(0)[2]
         w = np.sum((u + kin["mid"]) * nrm, -1)
-        if k > 0 and unsteady == "added_mass":
+        if k > 0 and unsteady in ("added_mass", "lumped"):
             f += (rho * np.pi * C * C / 4 * np.diff(y) * (w - w_prev) / dt)[:, None] * nrm
+        if k > 0 and unsteady == "lumped":  # the lumped vortex's lead, 0.1 c
+            f += (rho * 0.1 * C * np.diff(y) * (g - g_prev) / dt)[:, None] * nrm
         elif k > 0 and unsteady == "ring":
             f += (rho * 0.75 * C * np.diff(y) * (g - g_prev) / dt)[:, None] * nrm
         qs = 0.5 * rho * V * V * ar * C * C
@@ -161,7 +164,7 @@ def main() -> None:
     if "wagner" in args.cases:
         al, dt = np.radians(2.0), C / 8 / V
         print("impulsive start, AR 40, 80 elements, V dt = c/8: error of phi [%] at s = 1 2 5 10")
-        for unsteady in ("added_mass", "ring"):
+        for unsteady in ("lumped", "added_mass", "ring"):
             for name, _ in models:
                 t0 = time.perf_counter()
                 if name == "uvlm":
@@ -184,7 +187,7 @@ def main() -> None:
         ref = theodorsen_cl(k, a1)
         print("pitch about c/4, k = 0.2, AR 20, 40 elements, V dt = c/4: amplitude [%] and "
               "phase [deg] against Theodorsen")
-        for unsteady in ("added_mass", "ring"):
+        for unsteady in ("lumped", "added_mass", "ring"):
             for name, _ in models:
                 t0 = time.perf_counter()
                 if name == "uvlm":

@@ -19,8 +19,13 @@ Per ring r of strip i (all vectors in the working frame, here ``N``):
     ``π ρ b² (ḧ + U α̇ - b a α̈)`` written for any motion. With one chordwise panel the lumped
     vortex's own circulation already follows the circulatory lift (Wagner's function), so
     the ``ring`` term would count the wake's lag twice (docs/theory_wing.md, "Unsteady lift");
-  - ``auto`` (default): ``added_mass`` on surfaces of one chordwise panel when the caller
-    gives the motion (``u_motion``), ``ring`` on the others;
+  - ``lumped``: ``added_mass`` plus the lumped vortex's lead, ``ρ (LUMPED_LEAD c_n) ℓ dΓ/dt n``:
+    the circulatory lift of one panel is ``ρ U Γ(t + 0.1 c/U)``, the lumped vortex's
+    circulation a tenth of a chord's travel early. 0.1 is the least-squares fit (0.096) of the
+    lumped vortex's transfer function to Theodorsen's C(k) over 0.02 <= k <= 1, not a fit to
+    the Wagner case, which it then meets (docs/theory_wing.md, "Unsteady lift");
+  - ``auto`` (default): ``lumped`` on surfaces of one chordwise panel when the caller gives
+    the motion (``u_motion``), ``ring`` on the others;
 - parasitic drag of the strip from its polar, ``drag``:
 
   - ``strip``: on the streamwise section, ``D = 1/2 ρ |V|² c Δs cd(α_eff)`` along the strip's
@@ -46,12 +51,15 @@ import numpy as np
 
 from vortexhub.core.aero.lattice import Lattice
 
-__all__ = ["DRAG_MODELS", "UNSTEADY_MODELS", "StripLoads", "lattice_loads"]
+__all__ = ["DRAG_MODELS", "LUMPED_LEAD", "UNSTEADY_MODELS", "StripLoads", "lattice_loads"]
 
 #: parasitic drag models (``engine.lattice.drag``)
 DRAG_MODELS = ("strip", "sweep")
 #: unsteady-lift models (``engine.lattice.unsteady``)
-UNSTEADY_MODELS = ("auto", "ring", "added_mass")
+UNSTEADY_MODELS = ("auto", "ring", "added_mass", "lumped")
+#: lead of the lumped vortex's circulatory lift over its circulation, in chords normal to the
+#: bound vortex (``lumped``): the fit of its transfer function to Theodorsen's C(k) [1]
+LUMPED_LEAD = 0.1
 
 
 @dataclass
@@ -151,13 +159,13 @@ def lattice_loads(lat: Lattice, gamma: np.ndarray, gamma_prev: np.ndarray | None
         the polar solve's angle is that section's).
     drag : {'strip', 'sweep'}, or one per strip, or a dict surface name -> model
         Parasitic drag model (module docstring; ``engine.lattice.drag``).
-    unsteady : {'auto', 'ring', 'added_mass'}, or one per strip, or a dict
+    unsteady : {'auto', 'ring', 'added_mass', 'lumped'}, or one per strip, or a dict
         Unsteady-lift model (module docstring; ``engine.lattice.unsteady``).
     u_motion : numpy.ndarray, shape (n, 3), optional
         Freestream plus kinematic velocity at every panel's centre [m/s] (air relative to the
-        surface from its motion alone, no induced velocity). Needed by ``added_mass``
-        (without it ``auto`` is ``ring`` everywhere and ``added_mass`` strips get no
-        unsteady term).
+        surface from its motion alone, no induced velocity). Needed by ``added_mass`` and
+        ``lumped`` (without it ``auto`` is ``ring`` everywhere, ``added_mass`` strips get no
+        unsteady term and ``lumped`` strips only the lead).
     w_motion_prev : numpy.ndarray, shape (m,), optional
         ``StripLoads.w_motion`` of the previous step (None: no added-mass term this step).
     """
@@ -185,7 +193,7 @@ def lattice_loads(lat: Lattice, gamma: np.ndarray, gamma_prev: np.ndarray | None
     n_chord = np.bincount(lat.ring_strip, minlength=m)
     model = _per_strip(lat, unsteady, UNSTEADY_MODELS, "unsteady")
     auto = model == "auto"
-    model[auto] = np.where((n_chord[auto] == 1) & (u_motion is not None), "added_mass", "ring")
+    model[auto] = np.where((n_chord[auto] == 1) & (u_motion is not None), "lumped", "ring")
     w_motion = None
     if u_motion is not None:
         w_motion = np.sum(_strip_mean(np.asarray(u_motion, dtype=float), lat.ring_strip, m)
@@ -194,8 +202,13 @@ def lattice_loads(lat: Lattice, gamma: np.ndarray, gamma_prev: np.ndarray | None
         ring_mode = (model == "ring")[lat.ring_strip]
         dgdt = np.where(ring_mode, (gamma - gamma_prev) / dt, 0.0)
         np.add.at(f_unst, lat.ring_strip, rho * (dgdt * lat.ring_area)[:, None] * lat.normal)
+        lumped = model == "lumped"
+        if np.any(lumped):
+            dg_strip = (lat.strip_gamma(gamma) - lat.strip_gamma(gamma_prev)) / dt
+            lead = rho * LUMPED_LEAD * c_n * span_len * dg_strip  # [N]
+            f_unst[lumped] += lead[lumped, None] * normal[lumped]
         if w_motion is not None and w_motion_prev is not None:
-            am = model == "added_mass"
+            am = (model == "added_mass") | lumped
             dwdt = (w_motion - np.asarray(w_motion_prev, dtype=float)) / dt
             mass = rho * 0.25 * np.pi * c_n * c_n * span_len  # apparent mass [kg]
             f_unst[am] += (mass * dwdt)[am, None] * normal[am]

@@ -182,12 +182,14 @@ class LatticeSettings(StrictModel):
         quarter-chord line (simple sweep theory: the polar at ``cl_n = cl / cos²Λ``, streamwise
         ``cd = cd_n cos³Λ``). A mapping selects it per surface (``{wing: sweep}``; ``'*'`` for
         the surfaces not named, else ``strip``).
-    unsteady : {'auto', 'ring', 'added_mass'} or dict of str to one of them
+    unsteady : {'auto', 'ring', 'added_mass', 'lumped'} or dict of str to one of them
         Unsteady (non-circulatory) lift: ``ring``, Katz & Plotkin's ρ (dΓ/dt) A per ring;
         ``added_mass``, the flat plate's apparent mass from the motion (Theodorsen's
-        non-circulatory lift), the right term for one chordwise panel, whose lumped vortex
-        already follows Wagner's function; ``auto`` (default): ``added_mass`` where a surface
-        has one chordwise panel, ``ring`` elsewhere (docs/theory_wing.md "Unsteady lift").
+        non-circulatory lift), for one chordwise panel, whose lumped vortex already follows
+        Wagner's function but for its lag; ``lumped``, that plus the lead ρ (c/10) dΓ/dt of
+        the panel's circulatory lift over its circulation; ``auto`` (default): ``lumped``
+        where a surface has one chordwise panel, ``ring`` elsewhere (docs/theory_wing.md
+        "Unsteady lift").
     polar_tol : float
         Relative tolerance of the Newton solve of strips that take their circulation from
         their polars (rotor blades; :mod:`vortexhub.core.aero.nonlinear_ll`) [1].
@@ -203,8 +205,8 @@ class LatticeSettings(StrictModel):
     core: float = Field(default=1e-6, gt=0, lt=0.5)
     matrix_frame: Literal["N", "B"] = "N"
     drag: Literal["strip", "sweep"] | dict[str, Literal["strip", "sweep"]] = "strip"
-    unsteady: Literal["auto", "ring", "added_mass"] | \
-        dict[str, Literal["auto", "ring", "added_mass"]] = "auto"
+    unsteady: Literal["auto", "ring", "added_mass", "lumped"] | \
+        dict[str, Literal["auto", "ring", "added_mass", "lumped"]] = "auto"
     polar_tol: float = Field(default=1e-6, gt=0, lt=1)
     polar_max_iter: int = Field(default=30, ge=1, le=1000)
     polar_induction: bool = True

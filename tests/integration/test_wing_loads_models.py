@@ -61,10 +61,16 @@ def test_added_mass_of_a_heaving_strip():
     u_now = np.array([[-10.0, 0.0, 0.0]]) + 0.3 * n  # normal velocity of the air 0.3 m/s
     w_prev = np.array([0.1])
     loads = lattice_loads(lat, gamma, prev, dt, np.array([[-10.0, 0.0, 0.0]]), 1.2, None,
-                          u_motion=u_now, w_motion_prev=w_prev)
+                          unsteady="added_mass", u_motion=u_now, w_motion_prev=w_prev)
     assert loads.w_motion == pytest.approx([0.3])
     mass = 1.2 * np.pi * 1.0 ** 2 / 4 * 0.5  # ρ π c²/4 Δs
     assert loads.f_unsteady[0] == pytest.approx(mass * (0.3 - 0.1) / dt * n, rel=1e-12)
+    # 'lumped' (the default 'auto' for one panel given the motion): plus ρ (0.1 c) Δs dΓ/dt
+    lumped = lattice_loads(lat, gamma, prev, dt, np.array([[-10.0, 0.0, 0.0]]), 1.2, None,
+                           u_motion=u_now, w_motion_prev=w_prev)
+    lead = 1.2 * 0.1 * 1.0 * 0.5 * (1.0 - 0.5) / dt
+    assert lumped.f_unsteady[0] == pytest.approx((mass * (0.3 - 0.1) / dt + lead) * n,
+                                                 rel=1e-12)
     # 'ring': the lumped (3c/4) dΓ/dt term instead, whatever the motion
     ring = lattice_loads(lat, gamma, prev, dt, np.array([[-10.0, 0.0, 0.0]]), 1.2, None,
                          unsteady="ring", u_motion=u_now, w_motion_prev=w_prev)

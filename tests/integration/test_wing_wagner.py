@@ -1,8 +1,9 @@
 """Unsteady lift of a lifting line in the particle wake: impulsive start and pitching.
 
 The published CL (Kutta–Joukowski + the unsteady term of ``engine.lattice.unsteady``, default
-``auto``: the flat plate's apparent mass of the motion for one chordwise panel,
-docs/theory_wing.md "Unsteady lift") against two analytic 2-D references:
+``auto``: ``lumped`` for one chordwise panel, the flat plate's apparent mass of the motion
+plus the lumped vortex's lead ρ (c/10) dΓ/dt, docs/theory_wing.md "Unsteady lift") against
+two analytic 2-D references:
 
 - Wagner's function (R. T. Jones's approximation, φ(s) = 1 - 0.165 exp(-0.0455 s)
   - 0.335 exp(-0.3 s), s = 2 V t / c the distance travelled in semichords) for a flat plate
@@ -10,17 +11,18 @@ docs/theory_wing.md "Unsteady lift") against two analytic 2-D references:
   impulse at t = 0 only). A rectangular wing of aspect ratio 40 (80 uniform elements, strips
   half a chord wide: one particle per strip carries the starting vortex, so wider strips
   exaggerate its downwash) stands in for the plate. Measured (V dt = c/8, shared 2-core
-  machine): −7.1, −4.1, −3.5, −1.5 % at s = 1, 2, 5, 10. The lumped vortex's own figure at
-  s = 1 is −5 … −7 % (2-D, one panel, V dt = c/64: a discretisation error of one chordwise
-  panel, not of the time step), so the issue's 5 % at s = 1 is an expected failure; the old
-  (3c/4) dΓ/dt term gave +12.7, +7.2, +0.4, +4.5 %.
+  machine): −3.6, −1.9, −2.8, −1.2 % at s = 1, 2, 5, 10 (the apparent mass alone,
+  ``added_mass``: −7.1, −4.1, −3.5, −1.5 %; the (3c/4) dΓ/dt ``ring`` term: +19.4, +12.3,
+  +1.8, +0.9 %). The lead's 0.1 c is not fitted to this case: it is the least-squares fit
+  of the lumped vortex's transfer function to Theodorsen's C(k), checked here too.
 - Theodorsen's function for a wing pitching about its quarter chord at k = ω c/(2V) = 0.2
-  (α = 2° sin ωt), circulatory plus non-circulatory lift, AR 20: measured amplitude −2.1 %,
-  phase −1.6° over the last cycle of 1.5 (the old term: +4.6 %, +7.2°). An independent
-  rigid-ring-wake UVLM of the same lumped-vortex model (benchmarks/wing_unsteady.py) gives
-  −6.7 %, −3.5°: the particle wake is +4.9 % and +1.9° from it (+4.6 %, +2.3° with the old
-  term), the 3-D wing's smaller circulatory lift accounting for the rest of the UVLM's gap.
-Tolerances: 5 % in φ (the issue's), amplitude 5 % and phase 4° for the pitching wing.
+  (α = 2° sin ωt), circulatory plus non-circulatory lift, AR 20: amplitude and phase over the
+  last cycle of 1.5 (measured: see docs/theory_wing.md; the apparent mass alone −2.1 %,
+  −1.6°, the old term +4.6 %, +7.2°). An independent rigid-ring-wake UVLM of the same
+  lumped-vortex model (benchmarks/wing_unsteady.py) gives −6.2 %, −1.3° (apparent mass alone
+  −7.0 %, −3.6°): the 3-D wing's smaller circulatory lift accounts for most of its gap.
+Tolerances: 5 % in φ (the issue's), amplitude 5 % and phase 4° for the pitching wing; the
+lead's fit within 0.01 c of 0.1 c.
 """
 
 import numpy as np
@@ -94,13 +96,37 @@ def test_impulsive_start_published_lift_follows_wagner(impulsive_start, s_at):
     assert np.all(np.diff(phi[s >= 0.5]) > 0.0)  # monotonic rise, no oscillation
 
 
-@pytest.mark.xfail(strict=True, reason="one chordwise panel: the lumped vortex is 5-7 % low at "
-                   "s = 1 even in 2-D with a fine step (measured -7.1 %)")
 def test_impulsive_start_published_lift_at_one_semichord(impulsive_start):
+    """s = 1, where the lumped vortex's own lift is 5-7 % low even in 2-D with a fine step
+    (its transfer function's lag; measured −7.1 % without the lead, −3.6 % with it)."""
     s, phi, _, res = impulsive_start
     _require_motion(res)
     i = int(np.argmin(np.abs(s - 1.0)))
     assert phi[i] == pytest.approx(_wagner(s[i]), rel=0.05)
+
+
+def test_lumped_lead_is_the_fit_to_theodorsen():
+    """LUMPED_LEAD against its derivation: the 2-D lumped vortex (bound vortex at c/4, control
+    point at 3c/4, a flat wake convected at V) has the transfer function
+    C_lv(k) = 1 / (1 + i k e^(ik/2) E1(ik/2)), which agrees with Theodorsen's C(k) to first
+    order in k and lags it beyond; (1 + 2 i k ℓ/c) C_lv, the lift ρ V Γ(t + ℓ/V), fits C(k)
+    over 0.02 <= k <= 1 in least squares at ℓ = 0.096 c (tolerance 0.01 c). With ℓ = 0.1 c
+    the phase error stays within 2.1° and the amplitude within 6.2 % there (without: 9.4°)."""
+    from scipy.optimize import minimize_scalar
+    from scipy.special import exp1
+
+    from vortexhub.core.aero.forces import LUMPED_LEAD
+
+    ks = np.linspace(0.02, 1.0, 50)
+    c_lv = 1.0 / (1.0 + 1j * ks * np.exp(0.5j * ks) * exp1(0.5j * ks))
+    ref = _theodorsen(ks)
+    fit = minimize_scalar(lambda lead: np.sum(np.abs((1 + 2j * ks * lead) * c_lv / ref - 1) ** 2),
+                          bounds=(0.0, 0.3), method="bounded").x
+    assert fit == pytest.approx(LUMPED_LEAD, abs=0.01)
+    r = (1 + 2j * ks * LUMPED_LEAD) * c_lv / ref
+    assert np.max(np.abs(np.degrees(np.angle(r)))) < 2.1
+    assert np.max(np.abs(np.abs(r) - 1)) < 0.062
+    assert np.max(np.abs(np.degrees(np.angle(c_lv / ref)))) > 9.0  # the lag it corrects
 
 
 def _theodorsen(k):
