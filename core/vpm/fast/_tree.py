@@ -11,6 +11,8 @@ import numpy as np
 from numba import njit, prange
 
 MAX_LEVEL = 21  # 21 bits per axis in a 63-bit Morton key
+# core-size classes within a leaf (``Octree(..., sigma_classes=True)``): bins of this ratio
+SIGMA_CLASS_RATIO = 2.0 ** 0.5
 
 
 @njit(cache=True, inline="always")
@@ -172,9 +174,14 @@ class Octree:
     Attributes: ``order`` (sorted position -> original index), ``x`` and ``sigma`` sorted,
     the cell arrays of :func:`build_cells` and :func:`cell_geometry`, ``level_start``
     (first cell of each level, plus the total), ``leaves`` (indices of the leaf cells).
+
+    With ``sigma_classes`` and core sizes spread over more than ``SIGMA_CLASS_RATIO``, the
+    points of every leaf are ordered by core-size class (bins of that ratio in σ), Morton order
+    within a class, so that consecutive points of a leaf have similar cores (the near field's
+    source blocks, ``_nearfield.source_blocks``, then carry a σ_max that fits all of them).
     """
 
-    def __init__(self, x, sigma, leaf_size):
+    def __init__(self, x, sigma, leaf_size, sigma_classes=False):
         keys = morton_keys(x)
         self.order = np.argsort(keys, kind="stable")
         ks = keys[self.order]
@@ -187,6 +194,19 @@ class Octree:
         nlev = int(self.level[-1]) + 1
         self.level_start = np.searchsorted(self.level, np.arange(nlev + 1)).astype(np.int64)
         self.leaves = np.nonzero(self.nchild == 0)[0].astype(np.int64)
+        if sigma_classes and self.sigma.size and \
+                self.sigma.max() > SIGMA_CLASS_RATIO * self.sigma.min():
+            self._sort_leaves_by_sigma()
+
+    def _sort_leaves_by_sigma(self):
+        """Order the points of every leaf by core-size class (stable: Morton within a class)."""
+        lv = self.leaves[np.argsort(self.start[self.leaves], kind="stable")]
+        leaf_of = np.repeat(np.arange(lv.size), self.count[lv])
+        cls = np.floor(np.log(self.sigma) / np.log(SIGMA_CLASS_RATIO))
+        perm = np.lexsort((np.arange(self.sigma.size), cls, leaf_of))
+        self.order = self.order[perm]
+        self.x = np.ascontiguousarray(self.x[perm])
+        self.sigma = np.ascontiguousarray(self.sigma[perm])
 
     @property
     def n_cells(self):

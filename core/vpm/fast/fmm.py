@@ -133,7 +133,7 @@ class _Plan:
         ktol = KSIG_TOL if kernel_id in (kernels.GAUSSIAN, kernels.GAUSSIAN_ERF) \
             else KSIG_TOL_ALGEBRAIC
         self.ksig = _cutoff(kernel_id, min(ktol * float(accuracy), KSIG_TOL_MAX))
-        self.stree = Octree(sx, ssig, leaf_size)
+        self.stree = Octree(sx, ssig, leaf_size, sigma_classes=True)
         same_points = tx is sx or (tx.shape == sx.shape and np.array_equal(tx, sx))
         if same_points and tsig is None:
             self.ttree = self.stree.with_sigma(np.zeros(sx.shape[0]))
