@@ -21,14 +21,18 @@ Flop count per pair, counted from the code of ``direct._make_uj``/``_make_u`` an
 - float32 rows (``core/vpm/_single.py``): gaussian_erf u + ∇u 164 (row 63, kernel 101),
   singular 64
 
-Roofline of this CPU (AMD EPYC znver1, 2 cores, AVX2 with two 128-bit FMA pipes per core, so one
-256-bit FMA per cycle): 8 float64 flops/cycle/core, 32 GFLOP/s at 2.0 GHz for both cores;
-64 GFLOP/s in float32.
+Roofline: the FP64 peak of this machine is measured at the start (``fp64_peak``: numpy's
+float64 matmul, OpenBLAS dgemm 2000³, one thread and all threads, best of 3) and printed next
+to the kernel figures as a percentage. Nominal for the 2-core AMD EPYC Zen 3 (lscpu family 25;
+AVX2 with two 256-bit FMA pipes per core: 16 float64 flops/cycle/core) at the 2.45 GHz TSC:
+78 GFLOP/s for both cores (float32: 157). dgemm reaches ~90 % of the peak on an idle core, so
+the measured figure is a lower bound of the peak.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import time
 
 import numpy as np
@@ -40,6 +44,29 @@ from vortexhub.core.vpm.kernels import KERNEL_IDS
 FLOPS = {"gaussian_erf": (170, 136), "singular": (56, 28), "winckelmans": (69, 34),
          "gaussian": (159, 94)}
 FLOPS_F32 = {"gaussian_erf": 164, "singular": 64}
+
+
+def fp64_peak(n: int = 2000, repeat: int = 3) -> tuple[float, float, int]:
+    """Measured float64 throughput of numpy's matmul (dgemm), GFLOP/s.
+
+    Returns ``(per_cpu, wall, cores)``: the best of ``repeat`` n³ products on one BLAS thread
+    per second of its CPU time, times the core count (the machine's figure, also on a shared
+    machine where a thread only runs part of the time), the best on all threads per second of
+    wall time (contended when the machine is shared), and the core count.
+    """
+    from threadpoolctl import threadpool_limits
+
+    rng = np.random.default_rng(1)
+    a, b = rng.random((n, n)), rng.random((n, n))
+    cores = os.cpu_count() or 1
+    flops = 2.0 * n ** 3
+    with threadpool_limits(limits=1, user_api="blas"):
+        _ = a @ b
+        cpu = min(_time(np.matmul, a, b)[2] for _ in range(repeat))
+    with threadpool_limits(limits=cores, user_api="blas"):
+        _ = a @ b
+        wall = min(_time(np.matmul, a, b)[1] for _ in range(repeat))
+    return flops / cpu / 1e9 * cores, flops / wall / 1e9, cores
 
 
 def _time(fn, *args, repeat=1):
@@ -67,6 +94,12 @@ def main(argv=None):
     if args.kernel in FLOPS_F32:
         direct.induced_velocity_gradient(x0, x0, x0, np.full(100, 0.02), kid, precision="float32")
     direct.induced_velocity(x0, x0, x0, np.full(100, 0.02), kid)
+    peak, wall_peak, cores = fp64_peak()
+    with open("/proc/loadavg") as fh:
+        load = " ".join(fh.read().split()[:3])
+    print(f"FP64 peak measured (dgemm 2000^3): {peak / cores:.1f} GFLOP/s per core-second of "
+          f"CPU time (x{cores} cores = {peak:.1f}, the peak used below); {wall_peak:.1f} on all "
+          f"threads per wall second (contended by the load); nominal 78.4; load {load}")
     print(f"kernel {args.kernel}, float64 {f_uj} / {f_u} flops per pair (u+∇u / u), float32 "
           f"{FLOPS_F32.get(args.kernel, '-')} (u+∇u); errors: float32 and fast vs float64 direct")
     print("Gpair/s and GFLOP/s from the wall time (contended on a shared machine) and from the "
@@ -80,7 +113,8 @@ def main(argv=None):
         pairs = float(n) * n
         (u, J), w, c = _time(direct.induced_velocity_gradient, x, x, g, s, kid)
         print(f"{n:>7} {'u+∇u':>8} {w:8.2f} {pairs / w / 1e9:8.3f} {pairs * f_uj / w / 1e9:8.2f} "
-              f"{2 * pairs / c / 1e9:11.3f} {2 * pairs * f_uj / c / 1e9:11.2f}")
+              f"{2 * pairs / c / 1e9:11.3f} {2 * pairs * f_uj / c / 1e9:11.2f}   "
+              f"{100 * 2 * pairs * f_uj / c / 1e9 / peak:.0f} % of the FP64 peak (cpu)")
         _, w, c = _time(direct.induced_velocity, x, x, g, s, kid)
         print(f"{n:>7} {'u':>8} {w:8.2f} {pairs / w / 1e9:8.3f} {pairs * f_u / w / 1e9:8.2f} "
               f"{2 * pairs / c / 1e9:11.3f} {2 * pairs * f_u / c / 1e9:11.2f}")
