@@ -95,8 +95,14 @@ class VPMSettings(StrictModel):
         Williamson's low-storage third-order Runge–Kutta, or forward Euler.
     max_particles : int
         Hard limit on the particle count (a clear error when exceeded).
-    blowup_growth : float
-        The run stops (``VPMBlowUp``) when max|Γ| grows by more than this factor in one step.
+    blowup_growth : float or None
+        The run stops (``VPMBlowUp``) when max|Γ| grows by more than this factor in one step;
+        null: no growth check (non-finite particles still stop it, and ``blowup_enstrophy``).
+    blowup_enstrophy : float or None
+        The second line of defence: the run stops (``VPMBlowUp``) when the free particles'
+        enstrophy per particle Σ |Γ|²/σ³ / n exceeds this factor times the geometric mean of
+        its values over the earlier steps (default 1e4; measured at most 1.0 on the packaged
+        cases; null: off).
     evaluator : EvaluatorSettings
 
     The freestream is not a VPM setting: the engine's ``engine.freestream_N`` is passed to
@@ -118,7 +124,8 @@ class VPMSettings(StrictModel):
     relax_rate: float | None = Field(default=None, gt=0.0)
     integrator: Literal["rk3", "euler"] = "rk3"
     max_particles: int = Field(default=2_000_000, ge=1)
-    blowup_growth: float = Field(default=10.0, gt=1.0)
+    blowup_growth: float | None = Field(default=10.0, gt=1.0)
+    blowup_enstrophy: float | None = Field(default=1e4, gt=1.0)
     evaluator: EvaluatorSettings = Field(default_factory=EvaluatorSettings)
 
     @model_validator(mode="before")

@@ -21,6 +21,13 @@ the scenario at constant velocity and body rates (``position_N = p0 + v_N t``,
 The engine provides the setup-time resource ``vehicle/mass`` (its vehicle's ``mass:`` block)
 to plugins that require it (free-flight dynamics).
 The surface part lives in :mod:`vortexhub.core.engine.surfaces`.
+
+Sanity (issue 18): at every solve the engine checks its own outputs, the loads and
+coefficients (``aero/force_B``, ``aero/CL``, ... every figure it publishes) and the particle
+strengths; a NaN or an infinity there raises :class:`EngineBlowUp`, which ends the run FAILED
+at that tick (whatever ``on_error`` says) naming the tick, the time, the signals and any
+non-finite input, instead of running on to null figures. The VPM's own guards (non-finite
+particles, ``vpm.blowup_growth``, ``vpm.blowup_enstrophy``) run in every ``do_step``.
 """
 
 from __future__ import annotations
@@ -31,6 +38,7 @@ import numpy as np
 
 from vortexhub.core.aero.body_drag import body_drag_loads
 from vortexhub.core.bus import Plugin, PluginSpec, SetupContext, Signal
+from vortexhub.core.bus.deadline import FatalPluginError
 from vortexhub.core.bus.time import to_s
 from vortexhub.core.config.engine import EngineSettings
 from vortexhub.core.config.vehicle import build_vehicle
@@ -53,6 +61,10 @@ PARTICLES = shared("aero/particles")
 N_PARTICLES = shared("aero/n_particles")
 RHO = "atmo/rho"
 ISA_SEA_LEVEL_RHO = 1.225  # [kg/m^3] where neither the config nor a signal gives the density
+
+
+class EngineBlowUp(FatalPluginError):
+    """The engine's loads, coefficients or particle strengths became NaN or infinite."""
 
 
 def default_state(cfg: EngineSettings) -> VehicleState:
@@ -232,6 +244,24 @@ class AeroEngine(Plugin):
                               "aero/beta": axes.beta})
         self._axes, self._state_k = axes, state
         self._solved_tick = self._tick
+        self._check_outputs()
+
+    def _check_outputs(self) -> None:
+        """Raise :class:`EngineBlowUp` if a published figure or a particle strength is not
+        finite (one ``isfinite`` pass over the figures and Γ per solve)."""
+        bad = [k for k, v in self._figures.items() if not np.all(np.isfinite(v))]
+        if self.field.n and not np.isfinite(self.field.gamma).all():
+            bad.append("aero/particles (strengths)")
+        if not bad:
+            return
+        inputs = [k for k, v in self._inputs.items()
+                  if np.asarray(v).dtype.kind in "fc" and not np.all(np.isfinite(v))]
+        more = f" and {len(bad) - 4} more" if len(bad) > 4 else ""
+        raise EngineBlowUp(
+            f"non-finite {', '.join(bad[:4])}{more} at tick {self._tick} (t = "
+            f"{to_s(self._t_ns):.6g} s): the solution diverged"
+            + (f"; non-finite inputs: {', '.join(inputs)}" if inputs else
+               " (its inputs are finite: see the time step, cores and wake settings)"))
 
     def get_outputs(self):
         self._solve()

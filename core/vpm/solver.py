@@ -14,7 +14,9 @@ Step algorithm (``VPMSolver.step(dt, t)``), one call per engine step:
 3. Core spreading: when max σ of the free particles exceeds β σ₀, reset every free core to
    σ₀ and re-fit Γ (RBF, ``viscous.rbf_refit``).
 4. Blow-up check: any non-finite x, Γ, σ, or max|Γ| grown by more than ``blowup_growth`` in
-   the step raises ``VPMBlowUp`` naming the step and the worst particle.
+   the step raises ``VPMBlowUp`` naming the step and the worst particle; so does (the second
+   line of defence, when the growth check is off or too loose) an enstrophy per free particle
+   Σ |Γ|²/σ³ / n above ``blowup_enstrophy`` times the geometric mean of its earlier values.
 
 The solver keeps no state outside the particle field except the scalars in ``field.meta``
 (step count, time, σ₀), so ``field.save`` / ``ParticleField.load`` restart bit-for-bit.
@@ -226,12 +228,42 @@ class VPMSolver:
                 f"particles non-finite; first is #{i} at x = {f.x[i].tolist()}, "
                 f"Γ = {f.gamma[i].tolist()}, σ = {f.sigma[i]:.6g}")
         i = int(np.argmax(gnorm))
-        if gmax0 > 0.0 and gnorm[i] > self.settings.blowup_growth * gmax0:
+        growth = self.settings.blowup_growth
+        if growth is not None and gmax0 > 0.0 and gnorm[i] > growth * gmax0:
             raise VPMBlowUp(
                 f"VPM blew up at step {step} (t = {self.t_s:.6g} s): max|Γ| grew from "
                 f"{gmax0:.6g} to {gnorm[i]:.6g} m^3/s in one step (limit x"
                 f"{self.settings.blowup_growth:g}); worst particle #{i} at "
                 f"x = {f.x[i].tolist()}, σ = {f.sigma[i]:.6g}")
+        self._check_enstrophy()
+
+    def _check_enstrophy(self) -> None:
+        """``blowup_enstrophy``: the free particles' enstrophy per particle
+        e = Σ |Γ_p|² / σ_p³ / n [m^3/s^2] (Σ |ω_p|² V_p with each particle's own vorticity
+        Γ_p / V_p, V_p ~ σ_p³: no ∇u needed) against the geometric mean of its values over
+        the earlier steps (``field.meta`` ``enstrophy_logsum`` / ``enstrophy_count``, so it
+        restarts with the field). A developing wake keeps e within a few times that mean
+        (measured <= 1.0 on the packaged wing, ring and rotor cases); strengths that diverge
+        grow it geometrically, and a geometric mean lags such growth by half its exponent."""
+        limit = self.settings.blowup_enstrophy
+        f = self.field
+        free = np.flatnonzero(~f.static)
+        if limit is None or free.size == 0:
+            return
+        g = f.gamma[free]
+        with np.errstate(over="ignore", invalid="ignore"):
+            e = float(np.sum(np.einsum("ij,ij->i", g, g) / f.sigma[free] ** 3)) / free.size
+        count = f.meta.get("enstrophy_count", 0.0)
+        ref = np.exp(f.meta["enstrophy_logsum"] / count) if count else 0.0
+        if not np.isfinite(e) or (ref > 0.0 and e > limit * ref):
+            raise VPMBlowUp(
+                f"VPM blew up at step {self.step_count} (t = {self.t_s:.6g} s): enstrophy per "
+                f"particle {e:.6g} m^3/s^2, over {limit:g} x the geometric mean {ref:.6g} of "
+                f"its earlier values (vpm.blowup_enstrophy; {free.size} free particles, "
+                f"max|Γ| {float(np.max(np.linalg.norm(g, axis=1))):.6g} m^3/s)")
+        if e > 0.0:
+            f.meta["enstrophy_logsum"] = f.meta.get("enstrophy_logsum", 0.0) + float(np.log(e))
+            f.meta["enstrophy_count"] = count + 1.0
 
     # ---------------------------------------------------------------- diagnostics
     def diagnostics(self) -> dict:
