@@ -101,7 +101,7 @@ class VPMSettings(StrictModel):
     blowup_enstrophy : float or None
         The second line of defence: the run stops (``VPMBlowUp``) when the free particles'
         enstrophy per particle Σ |Γ|²/σ³ / n exceeds this factor times the geometric mean of
-        its values over the earlier steps (default 1e4; measured at most 1.0 on the packaged
+        its values over the earlier steps (default 1e4; measured at most 1.21 on the packaged
         cases; null: off).
     evaluator : EvaluatorSettings
 

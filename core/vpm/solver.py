@@ -243,7 +243,7 @@ class VPMSolver:
         Γ_p / V_p, V_p ~ σ_p³: no ∇u needed) against the geometric mean of its values over
         the earlier steps (``field.meta`` ``enstrophy_logsum`` / ``enstrophy_count``, so it
         restarts with the field). A developing wake keeps e within a few times that mean
-        (measured <= 1.0 on the packaged wing, ring and rotor cases); strengths that diverge
+        (measured <= 1.21 on the packaged wing, ring and rotor cases); strengths that diverge
         grow it geometrically, and a geometric mean lags such growth by half its exponent."""
         limit = self.settings.blowup_enstrophy
         f = self.field
