@@ -15,7 +15,7 @@ Plotkin ch. 13), written here in plain numpy and sharing no code with the engine
 
 Run::
 
-    python benchmarks/wing_unsteady.py [wagner] [pitch] [--uvlm-only]
+    python benchmarks/wing_unsteady.py [wagner] [pitch] [--uvlm-only] [--te-offset 0.25]
 """
 
 from __future__ import annotations
@@ -49,8 +49,13 @@ def _ring_segments(p1, p2, p3, p4):
     return np.concatenate([p1, p2, p3, p4]), np.concatenate([p2, p3, p4, p1])
 
 
-def uvlm(alpha_fn, ar, n, dt, n_steps, pivot=0.25, unsteady="added_mass", rho=1.0):
+def uvlm(alpha_fn, ar, n, dt, n_steps, pivot=0.25, unsteady="added_mass", rho=1.0,
+         te_offset=0.0):
     """CL(t) and its Kutta–Joukowski part of a rectangular wing pitching about ``pivot`` c.
+
+    ``te_offset``: the rear segment of the surface rings (the vortex shed in the step) and the
+    front of the newest wake row lie ``te_offset · V dt`` behind the trailing edge (Katz &
+    Plotkin's 0.2-0.3; 0: on it, as the engine sheds).
 
     Body frame: freestream +x, z up, the wing at rest but for its pitch α(t) (nose up).
     """
@@ -65,7 +70,8 @@ def uvlm(alpha_fn, ar, n, dt, n_steps, pivot=0.25, unsteady="added_mass", rho=1.
 
     def points(a):
         mid = lambda q: 0.5 * (q[1:] + q[:-1])  # noqa: E731
-        return {"q": place(a, 0.25 * C), "te": place(a, C), "cp": mid(place(a, 0.75 * C)),
+        return {"q": place(a, 0.25 * C), "te": place(a, C) + te_offset * u * dt,
+                "cp": mid(place(a, 0.75 * C)),
                 "qm": mid(place(a, 0.25 * C)), "mid": mid(place(a, 0.5 * C))}
 
     for k in range(n_steps):
@@ -159,6 +165,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("cases", nargs="*", default=["wagner", "pitch"])
     ap.add_argument("--uvlm-only", action="store_true")
+    ap.add_argument("--te-offset", type=float, default=0.0,
+                    help="UVLM: newest wake vortex this fraction of V dt behind the trailing edge")
     args = ap.parse_args()
     models = [("uvlm", uvlm)] + ([] if args.uvlm_only else [("engine", None)])
     if "wagner" in args.cases:
@@ -168,7 +176,8 @@ def main() -> None:
             for name, _ in models:
                 t0 = time.perf_counter()
                 if name == "uvlm":
-                    r = uvlm(lambda t: al, 40.0, 80, dt, 41, unsteady=unsteady)
+                    r = uvlm(lambda t: al, 40.0, 80, dt, 41, unsteady=unsteady,
+                             te_offset=args.te_offset)
                 else:
                     r = engine(lambda t: al, lambda t: 0.0, 40.0, 80, dt, 41, pivot=0.0,
                                unsteady=unsteady)
@@ -192,7 +201,7 @@ def main() -> None:
                 t0 = time.perf_counter()
                 if name == "uvlm":
                     r = uvlm(lambda t: a1 * np.sin(om * t), 20.0, 40, dt, n_steps,
-                             unsteady=unsteady)
+                             unsteady=unsteady, te_offset=args.te_offset)
                 else:
                     r = engine(lambda t: a1 * np.sin(om * t),
                                lambda t: a1 * om * np.cos(om * t), 20.0, 40, dt, n_steps,
