@@ -1,4 +1,4 @@
-"""Wing tips in the particle wake: elliptic, rectangular and tapered wings, near field off and on.
+"""Wing tips in the particle wake: elliptic, rectangular and tapered wings, by near-field mode.
 
 Issue 13 item 1 (docs/theory_wing.md, "Wake near field"). Every case is an untwisted flat-plate
 wing (one chordwise panel, no polar, so the drag is induced only) of span 2 m at α = 4°,
@@ -17,8 +17,8 @@ and enough steps for a wake of ``--spans`` spans (default 2). Printed per case a
 
 Run::
 
-    python benchmarks/wing_near_field.py [CASE ...] [--modes off,chord] [--spans 2]
-        [--chord-fraction F] [--spacing-fraction F] [--max-per-step P] [--n 40]
+    python benchmarks/wing_near_field.py [CASE ...] [--modes off,filaments,chord] [--spans 2]
+        [--rows R] [--chord-fraction F] [--spacing-fraction F] [--max-per-step P] [--n 40]
         [--spacing uniform|cosine]
 
 CASE: ``ell8`` ``ell4`` (elliptic AR 8, 4), ``rect8`` (rectangular AR 8), ``taper`` (taper 0.3,
@@ -114,7 +114,7 @@ def trefftz_e(gamma: np.ndarray, y_nodes: np.ndarray, n_gauss: int = 8) -> float
 def run_case(case: str, mode: str, n: int, spacing: str | None, spans: float,
              near: dict) -> dict:
     surf, ar = surface(case, n, spacing)
-    wake = {} if mode == "off" else {"near_field": {"mode": mode, **near}}
+    wake = {"near_field": {"mode": mode, **near}}
     eng = AeroEngine("aero", engine_cfg(surf, wake))
     mesh = eng.vehicle.surfaces[0].mesh
     c_root = float(np.max(mesh.chord_strip))
@@ -155,13 +155,14 @@ def run_case(case: str, mode: str, n: int, spacing: str | None, spans: float,
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("cases", nargs="*", default=["ell8", "ell4", "rect8", "taper"])
-    ap.add_argument("--modes", default="off,chord")
+    ap.add_argument("--modes", default="off,filaments")
     ap.add_argument("--spans", type=float, default=2.0)
     ap.add_argument("--n", type=int, default=40)
     ap.add_argument("--spacing", default=None)
     ap.add_argument("--chord-fraction", type=float, default=None)
     ap.add_argument("--spacing-fraction", type=float, default=None)
     ap.add_argument("--max-per-step", type=int, default=None)
+    ap.add_argument("--rows", type=int, default=None)
     a = ap.parse_args()
     near = {}
     if a.chord_fraction is not None:
@@ -170,6 +171,8 @@ def main() -> None:
         near["spacing_fraction"] = a.spacing_fraction
     if a.max_per_step is not None:
         near["max_per_step"] = a.max_per_step
+    if a.rows is not None:
+        near["rows"] = a.rows
     print(f"load {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs; near_field {near}",
           flush=True)
     hdr = ("case mode n steps | CL CL_lat dCL_lat dCL_llt | e e_lat e_lat_L | flat_vs_lat flat | "

@@ -17,11 +17,48 @@ back upstream at node ``i``.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 from vortexhub.core.aero.lattice import Lattice
 
-__all__ = ["near_field_per_step", "trailing_particles", "unsteady_particles", "wake_gap"]
+__all__ = ["ShedParticles", "near_field_per_step", "trailing_particles", "unsteady_particles",
+           "wake_gap"]
+
+
+class ShedParticles(NamedTuple):
+    """Particles shed in one step, each standing for a straight vortex filament.
+
+    Attributes
+    ----------
+    x : numpy.ndarray, shape (k, 3)
+        Positions [m]: the filaments' midpoints.
+    gamma : numpy.ndarray, shape (k, 3)
+        Vector strengths Γ = circulation × filament vector [m^3/s].
+    length : numpy.ndarray, shape (k,)
+        Length of each filament [m].
+    surface : numpy.ndarray, shape (k,), int
+        Index in ``Lattice.surfaces`` of the surface that shed it.
+    """
+
+    x: np.ndarray
+    gamma: np.ndarray
+    length: np.ndarray
+    surface: np.ndarray
+
+
+def _empty() -> ShedParticles:
+    z = np.zeros((0, 3))
+    return ShedParticles(z, z.copy(), np.zeros(0), np.zeros(0, dtype=np.int64))
+
+
+def _te_node_surface(lat: Lattice) -> np.ndarray:
+    """Index of the surface of every trailing-edge node, (t,) int."""
+    out = np.empty(lat.te.shape[0], dtype=np.int64)
+    for i, s in enumerate(lat.surfaces):
+        out[s.te_nodes] = i
+    return out
 
 
 def wake_gap(te: np.ndarray, te_prev: np.ndarray, u_inf: np.ndarray, dt: float) -> np.ndarray:
@@ -85,7 +122,8 @@ def near_field_per_step(lat: Lattice, gap: np.ndarray, overlap: float, p_min: in
 
 
 def trailing_particles(lat: Lattice, gamma_prev: np.ndarray, gap: np.ndarray,
-                       p_per_step: int | np.ndarray = 1, min_gamma: float = 0.0):
+                       p_per_step: int | np.ndarray = 1,
+                       min_gamma: float = 0.0) -> ShedParticles:
     """Trailing-circulation particles of the shedding edges.
 
     Parameters
@@ -104,26 +142,29 @@ def trailing_particles(lat: Lattice, gamma_prev: np.ndarray, gap: np.ndarray,
 
     Returns
     -------
-    x, gamma, length : numpy.ndarray
-        Positions (k, 3) [m], vector strengths (k, 3) [m^3/s] and the segment length each
-        particle stands for (k,) [m].
+    ShedParticles
+        Positions, vector strengths, the segment length each particle stands for and the
+        surface that shed it.
     """
     g_node = lat.te_trailing_gamma(gamma_prev)
     keep = lat.te_shed & (np.abs(g_node) > min_gamma)
     te, d, g = lat.te[keep], gap[keep], g_node[keep]
-    if not np.isscalar(p_per_step):
-        return _per_node(te, d, g, np.asarray(p_per_step)[keep])
-    if te.shape[0] == 0 or p_per_step < 1:
-        z = np.zeros((0, 3))
-        return z, z.copy(), np.zeros(0)
-    frac = (np.arange(p_per_step) + 0.5) / p_per_step
-    x = te[None, :, :] + frac[:, None, None] * d[None, :, :]
-    gam = np.broadcast_to((g[:, None] * d / p_per_step)[None], x.shape)
-    length = np.broadcast_to(np.linalg.norm(d, axis=1)[None] / p_per_step, x.shape[:2])
-    return x.reshape(-1, 3), np.ascontiguousarray(gam.reshape(-1, 3)), length.reshape(-1).copy()
+    surf = _te_node_surface(lat)[keep]
+    p = np.broadcast_to(np.asarray(p_per_step, dtype=np.int64), (lat.te.shape[0],))[keep]
+    if te.shape[0] == 0 or not np.any(p >= 1):
+        return _empty()
+    if np.isscalar(p_per_step):  # all nodes alike: sub-step major order
+        p1 = int(p_per_step)
+        frac = (np.arange(p1) + 0.5) / p1
+        x = te[None, :, :] + frac[:, None, None] * d[None, :, :]
+        gam = np.broadcast_to((g[:, None] * d / p1)[None], x.shape)
+        length = np.broadcast_to(np.linalg.norm(d, axis=1)[None] / p1, x.shape[:2])
+        return ShedParticles(x.reshape(-1, 3), np.ascontiguousarray(gam.reshape(-1, 3)),
+                             length.reshape(-1).copy(), np.tile(surf, p1))
+    return _per_node(te, d, g, p, surf)
 
 
-def _per_node(te, d, g, p):
+def _per_node(te, d, g, p, surf):
     """:func:`trailing_particles` with ``p[i]`` particles at node i (node by node)."""
     p = np.maximum(p.astype(np.int64), 0)
     node = np.repeat(np.arange(te.shape[0]), p)
@@ -131,11 +172,12 @@ def _per_node(te, d, g, p):
     pn = p[node].astype(float)
     x = te[node] + ((q + 0.5) / pn)[:, None] * d[node]
     gam = g[node, None] * d[node] / pn[:, None]
-    return x, gam, np.linalg.norm(d, axis=1)[node] / pn
+    return ShedParticles(x, gam, np.linalg.norm(d, axis=1)[node] / pn, surf[node])
 
 
 def unsteady_particles(lat: Lattice, gamma: np.ndarray, gamma_prev: np.ndarray,
-                       offset: np.ndarray | None = None, min_dgamma: float = 0.0):
+                       offset: np.ndarray | None = None,
+                       min_dgamma: float = 0.0) -> ShedParticles:
     """Spanwise particles from the change of every shedding strip's circulation.
 
     Parameters
@@ -151,12 +193,12 @@ def unsteady_particles(lat: Lattice, gamma: np.ndarray, gamma_prev: np.ndarray,
 
     Returns
     -------
-    x, gamma, length : numpy.ndarray
-        Positions (k, 3) [m], vector strengths (k, 3) [m^3/s], segment lengths (k,) [m].
+    ShedParticles
+        Positions, vector strengths, segment lengths and the shedding surface.
     """
     dg = lat.strip_gamma(gamma) - lat.strip_gamma(gamma_prev)
-    xs, gs, ls = [], [], []
-    for s in lat.surfaces:
+    xs, gs, ls, ss = [], [], [], []
+    for i, s in enumerate(lat.surfaces):
         if not lat.te_shed[s.te0]:
             continue
         te = lat.te[s.te_nodes]
@@ -168,7 +210,8 @@ def unsteady_particles(lat: Lattice, gamma: np.ndarray, gamma_prev: np.ndarray,
         xs.append((0.5 * (te[1:] + te[:-1]))[keep])
         gs.append((-d[:, None] * seg)[keep])
         ls.append(np.linalg.norm(seg, axis=1)[keep])
+        ss.append(np.full(int(np.count_nonzero(keep)), i, dtype=np.int64))
     if not xs:
-        z = np.zeros((0, 3))
-        return z, z.copy(), np.zeros(0)
-    return np.concatenate(xs), np.concatenate(gs), np.concatenate(ls)
+        return _empty()
+    return ShedParticles(np.concatenate(xs), np.concatenate(gs), np.concatenate(ls),
+                         np.concatenate(ss))

@@ -74,32 +74,39 @@ class StateSettings(StrictModel):
 
 
 class NearFieldSettings(StrictModel):
-    """Tip- and chord-aware trailing particles (``engine.wake.near_field``).
+    """The wake's near field at the surfaces (``engine.wake.near_field``).
 
-    ``mode: chord`` caps the core of every trailing-edge node's particles at
-    ``σ_max = chord_fraction · c`` (c: the smaller chord of the strips the node bounds; with
-    ``spacing_fraction`` also ``σ_max <= spacing_fraction · Δs``, Δs the smaller strip width)
-    by shedding ``p = ceil(overlap · |d| / σ_max)`` particles per step over the node's gap d
-    (at least ``p_per_step``, at most ``max_per_step``), each of core ``overlap · |d| / p``, so
-    they still overlap along the wake by ``overlap``. ``off`` (default): every node sheds
-    ``p_per_step`` particles of core ``overlap · |d| / p_per_step``, as before.
-    docs/theory_wing.md ("Wake near field") states the rule and what it measured.
+    ``mode: filaments`` evaluates the particles a surface shed in the last ``rows`` steps as
+    the straight vortex filaments they stand for at that surface's own control points and
+    bound-vortex midpoints (:mod:`vortexhub.core.engine.near_wake`); the particle field keeps
+    its blobs. ``mode: chord`` instead caps the core of every trailing-edge node's particles
+    at ``σ_max = chord_fraction · c`` (c: the smaller chord of the strips the node bounds;
+    with ``spacing_fraction`` also ``σ_max <= spacing_fraction · Δs``, Δs the smaller strip
+    width) by shedding ``p = ceil(overlap · |d| / σ_max)`` particles per step over the node's
+    gap d (at least ``p_per_step``, at most ``max_per_step``), each of core
+    ``overlap · |d| / p``. ``off``: every particle is a blob at every point (the default before
+    the filaments; issue 13 measured its tips over-lifting).
+    docs/theory_wing.md ("Wake near field") states the rules and what they measured.
 
     Parameters
     ----------
-    mode : {'off', 'chord'}
+    mode : {'filaments', 'off', 'chord'}
+        Default ``filaments``.
+    rows : int
+        ``filaments``: steps of the newest wake evaluated as filaments [1].
     chord_fraction : float
-        f_c: largest trailing core over the local chord [1]; 1/8 keeps the cores within half
-        the quarter chord between a strip's control point and its trailing edge.
+        ``chord``: largest trailing core over the local chord [1]; 1/8 keeps the cores
+        within half the quarter chord between a strip's control point and its trailing edge.
     spacing_fraction : float, optional
-        f_s: largest trailing core over the local strip width [1] (default: no such cap).
+        ``chord``: largest trailing core over the local strip width [1] (default: no cap).
     max_per_step : int
-        Most trailing particles per node and step [1]; also bounds the cores from below
-        (σ >= overlap · |d| / max_per_step): cores under ~V dt/16 made the particles' explicit
-        step unstable (measured, docs/theory_wing.md).
+        ``chord``: most trailing particles per node and step [1]; also bounds the cores from
+        below (σ >= overlap · |d| / max_per_step): cores under ~V dt/16 made the particles'
+        explicit step unstable (measured, docs/theory_wing.md).
     """
 
-    mode: Literal["off", "chord"] = "off"
+    mode: Literal["off", "filaments", "chord"] = "filaments"
+    rows: int = Field(default=4, ge=1, le=1000)
     chord_fraction: float = Field(default=0.125, gt=0)
     spacing_fraction: float | None = Field(default=None, gt=0)
     max_per_step: int = Field(default=32, ge=1, le=1000)
@@ -129,7 +136,8 @@ class WakeSettings(StrictModel):
         Trailing nodes and strips whose circulation (change) is at most this shed nothing
         [m^2/s].
     near_field : NearFieldSettings
-        Tip- and chord-aware trailing particles (default ``mode: off``).
+        The newest wake at the surfaces' own points (:class:`NearFieldSettings`; default
+        ``mode: filaments``).
     sigma_rotor_surface : float, optional
         Core size of the static particles carrying the rotor blades' circulation [m]; default
         a tenth of each rotor's tip radius (FLOWUnsteady's ``sigma_rotor_surf = R/10``).
@@ -152,10 +160,10 @@ class WakeSettings(StrictModel):
 
     @model_validator(mode="after")
     def _near_field_needs_overlap(self):
-        if self.near_field.mode != "off" and self.sigma is not None:
+        if self.near_field.mode == "chord" and self.sigma is not None:
             raise ValueError("near_field.mode 'chord' sets the cores from overlap; it cannot "
                              "be combined with a fixed 'sigma'")
-        if self.near_field.mode != "off" and self.near_field.max_per_step < self.p_per_step:
+        if self.near_field.mode == "chord" and self.near_field.max_per_step < self.p_per_step:
             raise ValueError(f"near_field.max_per_step ({self.near_field.max_per_step}) must be "
                              f">= p_per_step ({self.p_per_step})")
         return self

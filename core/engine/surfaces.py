@@ -44,6 +44,7 @@ from vortexhub.core.aero.shedding import (
     wake_gap,
 )
 from vortexhub.core.config.engine import LatticeSettings, WakeSettings
+from vortexhub.core.engine.near_wake import near_wake_correction
 from vortexhub.core.engine.polar_strips import PolarStrips
 from vortexhub.core.engine.rotors import advance_azimuths, rotor_frames, spin_velocity
 from vortexhub.core.kinematics.systems import kinematic_velocity
@@ -186,7 +187,7 @@ class SurfaceCoupling:
         near-field rule (``wake.near_field``, ``shedding.near_field_per_step``)."""
         w = self.wake
         nf = w.near_field
-        if nf.mode == "off":
+        if nf.mode != "chord":
             return w.p_per_step
         return near_field_per_step(lat, gap, w.overlap, w.p_per_step, nf.chord_fraction,
                                    nf.spacing_fraction, nf.max_per_step)
@@ -203,15 +204,45 @@ class SurfaceCoupling:
         out.te_shed[mute] = False
         return out
 
-    def _add(self, x, gamma, length) -> int:
+    def _add(self, shed, core_length=None) -> int:
+        """Add shed particles (:class:`~vortexhub.core.aero.shedding.ShedParticles`) to the
+        field, with cores from ``core_length`` [m] (default each filament's length), the
+        filament circulation ``|Γ| / length``, the shedding surface and this step."""
+        x, gamma, length = shed.x, shed.gamma, shed.length
         if x.shape[0] == 0:
             return 0
         if self.wake.sigma is not None:
             sigma = np.full(x.shape[0], self.wake.sigma)
         else:
-            sigma = np.maximum(self.wake.overlap * length, 1e-9)
-        self.solver.field.add(x, gamma, sigma)
+            ln = length if core_length is None else core_length
+            sigma = np.maximum(self.wake.overlap * ln, 1e-9)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            circ = np.where(length > 0.0, np.linalg.norm(gamma, axis=1) / length, 0.0)
+        self.solver.field.add(x, gamma, sigma, circulation=circ, origin=shed.surface,
+                              born=self._steps)
         return x.shape[0]
+
+    def _near_wake_rows(self) -> np.ndarray | None:
+        """Particles of the near wake (``near_field.mode: filaments``: shed in the last
+        ``rows`` steps), which stand for filaments and are not relaxed; None otherwise."""
+        nf = self.wake.near_field
+        if nf.mode != "filaments":
+            return None
+        f = self.solver.field
+        return (f.born > self._steps - nf.rows) & (f.origin >= 0)
+
+    def _near_wake(self, lat: Lattice, targets: np.ndarray) -> np.ndarray:
+        """Filament-minus-blob velocity of the newest own wake at ``targets`` (control points
+        then bound midpoints) where ``wake.near_field.mode`` is ``filaments``, else 0."""
+        nf = self.wake.near_field
+        if nf.mode != "filaments":
+            return 0.0
+        ring_surface = np.empty(lat.n_elem, dtype=np.int64)
+        for i, s in enumerate(lat.surfaces):
+            ring_surface[s.elems] = i
+        return near_wake_correction(self.solver.field, self.solver.kernel_id, targets,
+                                    np.concatenate([ring_surface, ring_surface]), self._steps,
+                                    nf.rows, lat.eps)
 
     def solve(self, t: float, dt: float, state: VehicleState,
               tilts: dict[str, float] | None = None, *, rho: float,
@@ -271,12 +302,12 @@ class SurfaceCoupling:
         g_prev = self.gamma_prev if self.gamma_prev is not None else np.zeros(lat.n_elem)
         gap = wake_gap(lat.te, lat_prev.te, self.u_inf, dt)
         if not first:
-            x, g, ln = trailing_particles(self._trailing_lattice(lat), g_prev, gap,
-                                          self._per_step(lat, gap), self.wake.min_gamma)
-            n_shed += self._add(x, g, ln)
+            n_shed += self._add(trailing_particles(self._trailing_lattice(lat), g_prev, gap,
+                                                   self._per_step(lat, gap),
+                                                   self.wake.min_gamma))
         n = lat.n_elem
         targets = np.concatenate([lat.cp, lat.bound_mid])
-        u_vpm = self._field_velocity(targets)
+        u_vpm = self._field_velocity(targets) + self._near_wake(lat, targets)
         u_cp = self.u_inf + u_vpm[:n] + u_kin_cp
         closing = not first or self.wake.shed_starting
         lat_solve = lat
@@ -315,10 +346,10 @@ class SurfaceCoupling:
             gamma = r * gamma + (1.0 - r) * g_prev
         if closing:
             # the unsteady particles start at the trailing edge; step 7 carries them off
-            x, g, ln = unsteady_particles(lat, gamma, g_prev, min_dgamma=self.wake.min_gamma)
-            ln = np.full(x.shape[0], np.median(np.linalg.norm(gap[lat.te_shed], axis=1))
-                         if lat.te_shed.any() else 0.0)
-            n_shed += self._add(x, g, ln)
+            shed = unsteady_particles(lat, gamma, g_prev, min_dgamma=self.wake.min_gamma)
+            core = np.full(shed.x.shape[0], np.median(np.linalg.norm(gap[lat.te_shed], axis=1))
+                           if lat.te_shed.any() else 0.0)
+            n_shed += self._add(shed, core)
         v_loc = v_known_bm + lat_solve.velocity(lat.bound_mid, gamma)
         if strips.size and not self.lattice_settings.polar_induction:
             v_loc[strips.rings] = v_known_bm[strips.rings]  # as the polar strips were solved
@@ -353,7 +384,7 @@ class SurfaceCoupling:
             mid, gdl = lat.segments_for_static_particles(self.last.gamma)
             keep = np.linalg.norm(gdl, axis=1) > 0.0
             field.add(mid[keep], gdl[keep], self._sigma_ring[lat.seg_owner][keep], static=True)
-        self.solver.step(dt, t)
+        self.solver.step(dt, t, hold=self._near_wake_rows())
         field.clear_static()
         self._steps += 1
         if self.wake.control.active and reference_N is not None:

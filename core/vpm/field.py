@@ -9,7 +9,10 @@ x              (n, 3)     m           position
 gamma          (n, 3)     m^3/s       vector strength Γ = ∫ ω dV
 sigma          (n,)       m           core size σ
 vol            (n,)       m^3         volume the particle stands for
-circulation    (n,)       m^2/s       scalar circulation (bookkeeping, optional use)
+circulation    (n,)       m^2/s       scalar circulation (bookkeeping; for shed particles the
+                                      circulation of the filament they stand for, |Γ| / length)
+origin         (n,)       int         lattice surface that shed the particle (-1: none)
+born           (n,)       int         engine step that shed it (-1: not shed by a surface)
 static         (n,)       bool        embedded (surface) particle: induces, never moves
 u              (n, 3)     m/s         velocity (last evaluation, freestream included)
 J              (n, 3, 3)  1/s         velocity gradient, J[i, a, b] = ∂u_a/∂x_b
@@ -37,6 +40,8 @@ _COLUMNS = {
     "sigma": ((), np.float64),
     "vol": ((), np.float64),
     "circulation": ((), np.float64),
+    "origin": ((), np.int32),
+    "born": ((), np.int64),
     "static": ((), np.bool_),
     "u": ((3,), np.float64),
     "J": ((3, 3), np.float64),
@@ -44,6 +49,7 @@ _COLUMNS = {
     "dgdt_s": ((3,), np.float64),
     "dsdt_s": ((), np.float64),
 }
+_DEFAULTS = {"origin": -1, "born": -1}
 _FORMAT = 1
 
 
@@ -94,6 +100,8 @@ class ParticleField:
     x = property(lambda self: self.view("x"), doc="positions (n, 3) [m]")
     gamma = property(lambda self: self.view("gamma"), doc="vector strengths (n, 3) [m^3/s]")
     sigma = property(lambda self: self.view("sigma"), doc="core sizes (n,) [m]")
+    origin = property(lambda self: self.view("origin"), doc="shedding surface (n,), -1: none")
+    born = property(lambda self: self.view("born"), doc="shedding step (n,), -1: none")
     vol = property(lambda self: self.view("vol"), doc="volumes (n,) [m^3]")
     circulation = property(lambda self: self.view("circulation"), doc="circulation [m^2/s]")
     static = property(lambda self: self.view("static"), doc="embedded-particle flags (n,)")
@@ -118,7 +126,8 @@ class ParticleField:
             self._buf[k] = b
         self._cap = cap
 
-    def add(self, x, gamma, sigma, vol=None, static=False, circulation=None) -> slice:
+    def add(self, x, gamma, sigma, vol=None, static=False, circulation=None, origin=-1,
+            born=-1) -> slice:
         """Append particles; returns the slice of their rows.
 
         Parameters
@@ -133,6 +142,10 @@ class ParticleField:
             Embedded particles (induce velocity; not moved, stretched or diffused).
         circulation : float or (k,) array, optional
             Scalar circulation [m^2/s]; default |Γ| / σ.
+        origin : int or (k,) array of int
+            Lattice surface that shed them (-1: none; the wake near field uses it).
+        born : int
+            Engine step that shed them (-1: not shed by a surface).
         """
         x = np.asarray(x, dtype=np.float64).reshape(-1, 3)
         k = x.shape[0]
@@ -159,6 +172,8 @@ class ParticleField:
         else:
             b["circulation"][s] = circulation
         b["static"][s] = static
+        b["origin"][s] = origin
+        b["born"][s] = born
         for name in ("u", "J", "dxdt_s", "dgdt_s", "dsdt_s"):
             b[name][s] = 0.0
         self._n += k
@@ -210,7 +225,10 @@ class ParticleField:
             mp = int(z["max_particles"])
             f = cls(capacity=max(n, 1), max_particles=None if mp < 0 else mp)
             for k in _COLUMNS:
-                f._buf[k][:n] = z[f"col_{k}"]
+                if f"col_{k}" in z:  # files written before a column existed keep its default
+                    f._buf[k][:n] = z[f"col_{k}"]
+                elif k in _DEFAULTS:
+                    f._buf[k][:n] = _DEFAULTS[k]
             f._n = n
             f.meta = {str(k): float(v) for k, v in zip(z["meta_keys"], z["meta_vals"], strict=True)}
         return f
@@ -240,6 +258,9 @@ class ParticleField:
         self._buf = {k: np.zeros((cap, *shape), dtype=dt) for k, (shape, dt) in _COLUMNS.items()}
         for k, a in state["columns"].items():
             self._buf[k][:n] = a
+        for k, v in _DEFAULTS.items():
+            if k not in state["columns"]:
+                self._buf[k][:n] = v
         self._cap, self._n = cap, n
         self.max_particles = state["max_particles"]
         self.meta = dict(state["meta"])

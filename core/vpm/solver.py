@@ -10,7 +10,8 @@ Step algorithm (``VPMSolver.step(dt, t)``), one call per engine step:
    q ← a q + dt f, y ← y + b q. Static particles keep x, Γ, σ.
 2. Relaxation every ``relax_every`` steps: re-evaluate ∇u at the new positions and relax Γ
    towards ω (FLOWVPM does the same extra evaluation after its RK3 step), with ``rlxf`` or,
-   given ``relax_rate``, the factor of that rate over the interval (``relax_factor(dt)``).
+   given ``relax_rate``, the factor of that rate over the interval (``relax_factor(dt)``);
+   particles held by the caller (a surface's near wake) are not relaxed.
 3. Core spreading: when max σ of the free particles exceeds β σ₀, reset every free core to
    σ₀ and re-fit Γ (RBF, ``viscous.rbf_refit``).
 4. Blow-up check: any non-finite x, Γ, σ, or max|Γ| grown by more than ``blowup_growth`` in
@@ -139,7 +140,7 @@ class VPMSolver:
             dgdt += pse
 
     # ---------------------------------------------------------------- stepping
-    def step(self, dt_s: float, t_s: float | None = None) -> None:
+    def step(self, dt_s: float, t_s: float | None = None, hold=None) -> None:
         """Advance the free particles from t to t + dt (see the module docstring).
 
         Parameters
@@ -148,7 +149,11 @@ class VPMSolver:
             Time step [s], > 0.
         t_s : float, optional
             Time at the start of the step [s] (default: the solver's clock).
+        hold : numpy.ndarray of bool, shape (n,), optional
+            Free particles left out of this step's relaxation (the surfaces' near wake,
+            which stands for filaments: ``vortexhub.core.engine.near_wake``).
         """
+        self._hold = hold
         if not dt_s > 0.0:
             raise ValueError(f"VPM time step must be > 0 s, got {dt_s}")
         f = self.field
@@ -194,13 +199,21 @@ class VPMSolver:
             f.gamma[free] += b * qg[free]
             f.sigma[free] += b * qs[free]
 
+    def _relax(self, t1, dt):
+        """Relax the free particles' Γ towards ω = ∇ × u at their new positions, except those
+        held by :meth:`step`."""
+        f = self.field
+        s = self.settings
+        self._evaluate_field(t1)
+        skip = f.static if self._hold is None else (f.static | self._hold)
+        equations.relax(skip, f.gamma, f.J, s.relax_factor(dt),
+                        s.relaxation == "pedrizzetti_corrected")
+
     def _after_step(self, t1, dt):
         f = self.field
         s = self.settings
         if s.relaxation != "none" and (self.step_count + 1) % s.relax_every == 0:
-            self._evaluate_field(t1)
-            equations.relax(f.static, f.gamma, f.J, s.relax_factor(dt),
-                            s.relaxation == "pedrizzetti_corrected")
+            self._relax(t1, dt)
         self.last_reset_info = None
         if s.viscous == "core_spreading":
             free = ~f.static

@@ -72,8 +72,12 @@ def test_signals_and_convergence(free_run):
     assert span == pytest.approx(span[::-1], rel=1e-6)  # symmetric flight, symmetric load
     assert abs(out["aero/CY"][-1]) < 1e-8
     assert out["aero/wing/CL"][-1] == pytest.approx(cl[-1])  # one surface: same reference
-    assert cl[-1] == pytest.approx(_steady_cl(12), rel=0.02)
-    assert abs(cl[-1] - cl[-6]) < 1e-3 * cl[-1]  # settled
+    # the steady straight-wake lattice on the same mesh: the lift settles onto it from above
+    # as the wake grows (its influence falls off as 1/length): measured +0.16 % at 30 steps
+    # (0.15 % change over the last 5), with the near wake as filaments (before: ~1.5 % above
+    # it, the blobs' cut downwash)
+    assert cl[-1] == pytest.approx(_steady_cl(12), rel=0.005)
+    assert 0.0 <= cl[-6] - cl[-1] < 2e-3 * cl[-1]  # settling, monotonically
     assert 0.0 < out["aero/CD"][-1] < 0.02
     # particles (counted after the solve of each tick): none on the first tick (no starting
     # vortex), then per tick up to 13 trailing nodes (the root node's strength is zero to

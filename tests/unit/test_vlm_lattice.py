@@ -89,11 +89,12 @@ def test_symmetry_and_trailing_vorticity():
     assert node.sum() == pytest.approx(0.0, abs=1e-12)  # vortex lines do not end
     assert node[0] == pytest.approx(-gs[0]) and node[-1] == pytest.approx(gs[-1])
     gap = wake_gap(lat.te, lat.te + np.array([0.1, 0, 0]), np.zeros(3), 1.0)
-    x, gam, ln = trailing_particles(lat, gamma, gap)
+    x, gam, ln, surf = trailing_particles(lat, gamma, gap)
     shedding = node != 0.0  # the root node of the symmetric wing carries no trailing vortex
     assert x.shape == (int(shedding.sum()), 3) and ln == pytest.approx(0.1)
+    assert np.all(surf == 0)  # one surface
     assert gam[:, 0] == pytest.approx(node[shedding] * 0.1)  # Γ d along the downstream gap
-    x, gam, _ = unsteady_particles(lat, gamma, np.zeros_like(gamma))
+    x, gam, _, _ = unsteady_particles(lat, gamma, np.zeros_like(gamma))
     # the starting vortex: -Γ along the trailing edge, spanwise
     seg = lat.te[1:] - lat.te[:-1]
     assert gam == pytest.approx(-gs[:, None] * seg)

@@ -19,9 +19,10 @@ from vortexhub.core.engine.node import AeroEngine
 from vortexhub.core.kinematics.frames import dcm_from_euler
 
 
-def test_default_is_off_and_bad_settings_are_refused():
+def test_default_is_filaments_and_bad_settings_are_refused():
     w = WakeSettings()
-    assert w.near_field.mode == "off"
+    assert w.near_field.mode == "filaments" and w.near_field.rows == 4
+    assert WakeSettings(sigma=0.01).near_field.mode == "filaments"  # any core rule
     nf = WakeSettings(near_field={"mode": "chord"}).near_field
     assert (nf.chord_fraction, nf.spacing_fraction, nf.max_per_step) == (0.125, None, 32)
     with pytest.raises(ValidationError, match="fixed 'sigma'"):
@@ -29,7 +30,7 @@ def test_default_is_off_and_bad_settings_are_refused():
     with pytest.raises(ValidationError, match="max_per_step"):
         WakeSettings(p_per_step=4, near_field={"mode": "chord", "max_per_step": 2})
     with pytest.raises(ValidationError):
-        WakeSettings(near_field={"mode": "filaments"})
+        WakeSettings(near_field={"mode": "rings"})  # no such mode
     with pytest.raises(ValidationError):
         WakeSettings(near_field={"mode": "chord", "chord_fraction": 0.0})
     with pytest.raises(ValidationError):
@@ -71,8 +72,8 @@ def test_particles_per_node_follow_the_rule_and_conserve_circulation():
     assert near_field_per_step(lat, gap, lam, 1, 1e-6, 1e-6, 10).max() == 10
     # the particles of a node carry the node's Γ d, spaced by |d|/p, whatever p
     gamma = np.linspace(1.0, 2.0, lat.n_elem)
-    x1, g1, l1 = trailing_particles(lat, gamma, gap, 1)
-    xp, gp, lp = trailing_particles(lat, gamma, gap, p)
+    x1, g1, l1, _ = trailing_particles(lat, gamma, gap, 1)
+    xp, gp, lp, _ = trailing_particles(lat, gamma, gap, p)
     assert xp.shape[0] == p.sum() and gp.shape == xp.shape and lp.shape == (p.sum(),)
     node = np.repeat(np.arange(t), p)
     for i in range(t):
@@ -81,8 +82,8 @@ def test_particles_per_node_follow_the_rule_and_conserve_circulation():
         xs = xp[node == i, 0] - lat.te[i, 0]
         assert xs == pytest.approx((np.arange(p[i]) + 0.5) * 0.08 / p[i])
     # a uniform p as an array is the scalar path
-    xa, ga, la = trailing_particles(lat, gamma, gap, np.full(t, 2))
-    xb, gb, lb = trailing_particles(lat, gamma, gap, 2)
+    xa, ga, la, _ = trailing_particles(lat, gamma, gap, np.full(t, 2))
+    xb, gb, lb, _ = trailing_particles(lat, gamma, gap, 2)
     order = np.lexsort((xb[:, 0], xb[:, 1]))
     order_a = np.lexsort((xa[:, 0], xa[:, 1]))
     assert xa[order_a] == pytest.approx(xb[order]) and ga[order_a] == pytest.approx(gb[order])
