@@ -154,6 +154,35 @@ def erf_gh_f32(rho2):
 
 
 @njit(cache=True, inline="always", fastmath=True, error_model="numpy")
+def erf_dgh_f32(rho2):
+    """(G - ρ⁻³, H + 3 ρ⁻⁵): the Gaussian-erf minus the singular kernel at ρ² >= 2 (float32,
+    branch-free), from 1 - g = e (erfcx(ρ/√2) + √(2/π) ρ), e = exp(-ρ²/2):
+    -(1 - g)/ρ³ and (√(2/π) ρ³ e + 3 (1 - g))/ρ⁵, so the difference carries no cancellation;
+    0 beyond ρ = 6.5 (as ``erf_gh_f32``)."""
+    rho = np.sqrt(rho2)
+    bq = ONE + rho * INV_2SQRT2
+    q = ONE / (rho * bq + TINY)
+    inv_rho = q * bq
+    t = (q * rho - T_MID) * INV_T_HALF
+    rr = min(rho2, RHO2_EXP_MAX)
+    e = exp_f32(-HALF * rr)
+    e = e if rho2 < RHO2_EXP_MAX else ZERO
+    p = X8
+    p = p * t + X7
+    p = p * t + X6
+    p = p * t + X5
+    p = p * t + X4
+    p = p * t + X3
+    p = p * t + X2
+    p = p * t + X1
+    p = p * t + X0
+    w = e * (p + SQ2PI * rho)
+    ir2 = inv_rho * inv_rho
+    ir3 = ir2 * inv_rho
+    return -w * ir3, (SQ2PI * rho2 * rho * e + THREE * w) * ir3 * ir2
+
+
+@njit(cache=True, inline="always", fastmath=True, error_model="numpy")
 def singular_qh_f32(r2):
     """(q, h) = (1/r³, -3/r⁵) in float32; (0, 0) at r = 0."""
     ok = r2 > ZERO
@@ -243,4 +272,38 @@ def row_singular_f32(xi, yi, zi, rx, ry, rz, rgx, rgy, rgz, j0, j1):
         dz = zi - rz[j]
         q, h = singular_qh_f32(dx * dx + dy * dy + dz * dz)
         a = add_terms(a, pair_terms(q, h, dx, dy, dz, rgx[j], rgy[j], rgz[j]))
+    return a
+
+
+@njit(cache=True, fastmath=True, error_model="numpy")
+def row_erfcorr_f32(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, j0, j1,
+                    pairwise):
+    """Gaussian-erf minus singular kernel (``erf_dgh_f32``) over a row of pairs at ρ² >= 2
+    (the correction lists of the FMM near field); cores and slicing as ``row_erf_f32``."""
+    a = (ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO)
+    rx, ry, rz, rgx, rgy, rgz = rx[j0:j1], ry[j0:j1], rz[j0:j1], rgx[j0:j1], rgy[j0:j1], rgz[j0:j1]
+    rs2, ri1, ri2 = rs2[j0:j1], ri1[j0:j1], ri2[j0:j1]
+    n = rx.shape[0]
+    if pairwise:
+        for j in range(n):
+            dx = xi - rx[j]
+            dy = yi - ry[j]
+            dz = zi - rz[j]
+            r2 = dx * dx + dy * dy + dz * dz
+            is2 = ONE / (ai + beta * rs2[j])
+            gg, hh = erf_dgh_f32(r2 * is2)
+            is3 = is2 * np.sqrt(is2)
+            a = add_terms(a, pair_terms(gg * is3, hh * is3 * is2, dx, dy, dz, rgx[j], rgy[j],
+                                        rgz[j]))
+    else:
+        for j in range(n):
+            dx = xi - rx[j]
+            dy = yi - ry[j]
+            dz = zi - rz[j]
+            r2 = dx * dx + dy * dy + dz * dz
+            is2 = ri2[j]
+            gg, hh = erf_dgh_f32(r2 * is2)
+            is3 = is2 * ri1[j]
+            a = add_terms(a, pair_terms(gg * is3, hh * is3 * is2, dx, dy, dz, rgx[j], rgy[j],
+                                        rgz[j]))
     return a

@@ -89,6 +89,23 @@ def test_strongly_varying_core_sizes():
         assert rel(J, Jd) <= 5e-4
 
 
+@pytest.mark.parametrize("accuracy", [1e-3, 1e-4])
+def test_two_core_sizes_interleaved(accuracy):
+    # the engine's wake with p_per_step 4: one particle in five has a 4x larger core. The
+    # leaves are ordered by core class and the leaves between KFAR and k_sigma cores apart go
+    # through M2L plus a correction row (float32 near field); contract as for one core size
+    x, g, s = wake_cloud(6000, seed=8)
+    s = s.copy()
+    s[::5] *= 4.0
+    stats = {}
+    u, J = induced_velocity_gradient_fast(x, x, g, s, ERF, accuracy=accuracy, leaf_size=32,
+                                          stats=stats)
+    assert stats["near_precision"] == "float32" and stats["n_corr_pairs"] > 0
+    ud, Jd = direct(x, x, g, s, ERF)
+    assert rel(u, ud) <= accuracy
+    assert rel(J, Jd) <= 5 * accuracy
+
+
 @pytest.mark.parametrize("kid", [kernels.SINGULAR, kernels.GAUSSIAN, kernels.WINCKELMANS])
 def test_other_kernels(kid):
     x, g, s = wake_cloud(2000, seed=8)

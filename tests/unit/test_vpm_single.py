@@ -8,6 +8,8 @@ terms then keeps ~1e-6 relative (measured 3e-7 to 9e-7): the tests allow 3e-6. T
 kernel's close pairs (1/r³ unbounded) lose more (measured 1e-5); allowed 1e-4.
 """
 
+import math
+
 import numpy as np
 import pytest
 from llvmlite import binding
@@ -15,7 +17,7 @@ from numba import njit
 
 from vortexhub.core.vpm import _single
 from vortexhub.core.vpm.direct import induced_velocity, induced_velocity_gradient
-from vortexhub.core.vpm.fast import induced_velocity_gradient_fast
+from vortexhub.core.vpm.fast import fmm, induced_velocity_gradient_fast
 from vortexhub.core.vpm.fast._nearfield import _erf_fh
 from vortexhub.core.vpm.fast.clouds import wake_cloud
 from vortexhub.core.vpm.kernels import GAUSSIAN_ERF, SINGULAR, WINCKELMANS
@@ -63,6 +65,31 @@ def test_kernel_fits_are_float32_accurate():
     for lo, tol in ((-30.0, 2e-7), (-87.0, 4e-7)):
         x = np.linspace(lo, 0.0, 50001).astype(F32)
         assert np.max(np.abs(_exp32(x) / np.exp(x.astype(np.float64)) - 1.0)) < tol
+
+
+@njit(cache=True, fastmath=True)
+def _dgh32(r2):
+    g = np.empty_like(r2)
+    h = np.empty_like(r2)
+    for i in range(r2.size):
+        g[i], h[i] = _single.erf_dgh_f32(r2[i])
+    return g, h
+
+
+def test_correction_kernel_is_float32_accurate():
+    # regularised minus singular (G - rho^-3, H + 3 rho^-5) against float64 math.erfc (no
+    # cancellation: 1 - g = erfc(rho/sqrt2) + sqrt(2/pi) rho exp(-rho^2/2)); used for rho^2 >= 2
+    r2 = np.linspace(2.0, 6.5 ** 2, 20001)[:-1].astype(F32)
+    g, h = _dgh32(r2)
+    rho = np.sqrt(r2.astype(np.float64))
+    e = np.exp(-0.5 * rho * rho)
+    w = np.array([math.erfc(v / math.sqrt(2.0)) for v in rho]) + math.sqrt(2 / math.pi) * rho * e
+    g_ref = -w / rho ** 3
+    h_ref = (math.sqrt(2 / math.pi) * rho ** 3 * e + 3.0 * w) / rho ** 5
+    assert np.max(np.abs(g / g_ref - 1.0)) < 2e-6
+    assert np.max(np.abs(h / h_ref - 1.0)) < 2e-6
+    g, h = _dgh32(np.array([6.5 ** 2, 50.0, 1e4], F32))  # set to zero beyond rho = 6.5
+    assert np.all(g == 0.0) and np.all(h == 0.0)
 
 
 def test_float32_row_is_vectorised():
@@ -116,7 +143,11 @@ def test_direct_float32_singular_and_accumulate():
 
 
 @pytest.mark.parametrize("pairwise", [False, True])
-def test_fmm_float32_near_field_matches_float64(pairwise):
+def test_fmm_float32_near_field_matches_float64(pairwise, monkeypatch):
+    # the same near/far split in both (the float32 path's correction lists off: they change
+    # the split where the cores spread, test_vpm_fast.py checks them against the direct sum),
+    # so that the difference is the float32 rounding alone
+    monkeypatch.setattr(fmm, "KFAR", 1e9)
     x, g, s = cloud(4000, 30.0, seed=1)
     ts = s if pairwise else None
     stats = {}

@@ -21,7 +21,13 @@ from math import erfc, exp, factorial, pi, sqrt
 import numpy as np
 from numba import njit, prange
 
-from vortexhub.core.vpm._single import add_terms, pair_terms, row_erf_f32, row_singular_f32
+from vortexhub.core.vpm._single import (
+    add_terms,
+    pair_terms,
+    row_erf_f32,
+    row_erfcorr_f32,
+    row_singular_f32,
+)
 from vortexhub.core.vpm.kernels import GAUSSIAN_ERF, SINGULAR, pair_qh
 
 SQ2PI = sqrt(2.0 / pi)
@@ -356,7 +362,8 @@ def _p2p_leaf(a, kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2,
 
 @njit(cache=True, fastmath=True, error_model="numpy")
 def _p2p_leaf_f32(a, kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, alpha, beta,
-                  tstart, tcount, tcenter, scount, ptr, src, skip_self, ksig, blocks, u, J):
+                  tstart, tcount, tcenter, scount, ptr, src, cptr, csrc, skip_self, ksig, blocks,
+                  u, J):
     """Near field of the targets of leaf ``a`` with float32 rows (Gaussian-erf and singular,
     ``vortexhub.core.vpm._single``): the row holds the sources' offsets from the leaf centre
     in float32, so that a pair distance keeps float32's relative precision however far the
@@ -374,6 +381,26 @@ def _p2p_leaf_f32(a, kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, s
     rx, ry, rz, rgx, rgy, rgz, r2s, ri1, ri2 = (row[0], row[1], row[2], row[3], row[4], row[5],
                                                 row[6], row[7], row[8])
     pairwise = alpha != 0.0
+    ckey, cblk, cperm, cbend, _ = _leaf_row_order(a, kernel_id, alpha, beta, ts2, tstart, tcount,
+                                                  tcenter, scount, cptr, csrc, blocks)
+    # blocks sorted by key (d - r) / sigma_b from the leaf centre: a target at most dmax from
+    # it reaches a block only if key <= ksig + dmax / sigma_b <= kcut
+    dmax = 0.0
+    amax = 0.0
+    for i in range(tstart[a], tstart[a] + tcount[a]):
+        dmax = max(dmax, np.sqrt((tx[i, 0] - cx) ** 2 + (tx[i, 1] - cy) ** 2
+                                 + (tx[i, 2] - cz) ** 2))
+        amax = max(amax, alpha * ts2[i])
+    smin = 1e300
+    for m in range(cblk.shape[0]):
+        smin = min(smin, np.sqrt(amax + beta * bs2[cblk[m]]))
+    kcut = (ksig + dmax / smin) * (1.0 + 1e-6)
+    nc = 0
+    while nc < cperm.shape[0] and ckey[cperm[nc]] <= kcut:
+        nc += 1
+    cperm = cperm[:nc]
+    crow = np.empty((9, cbend[nc - 1] if nc > 0 else 0), f32)
+    _gather_row(cperm, cblk, bse, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, cx, cy, cz, crow)
     for i in range(tstart[a], tstart[a] + tcount[a]):
         xi = tx[i, 0]
         yi = tx[i, 1]
@@ -389,16 +416,20 @@ def _p2p_leaf_f32(a, kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, s
         else:
             r = row_singular_f32(xf, yf, zf, rx, ry, rz, rgx, rgy, rgz, 0, 0)
         s = row_singular_f32(xf, yf, zf, rx, ry, rz, rgx, rgy, rgz, nreg, ns)
+        ncr = _n_regularised(xi, yi, zi, ai, beta, kk2, ckey, cblk, cperm, cbend, bc, bs2)
+        w = row_erfcorr_f32(xf, yf, zf, f32(ai), f32(beta), crow[0], crow[1], crow[2], crow[3],
+                            crow[4], crow[5], crow[6], crow[7], crow[8], 0, ncr, pairwise)
         for c in range(3):
-            u[i, c] -= INV4PI * (np.float64(r[c]) + np.float64(s[c]))
+            u[i, c] -= INV4PI * (np.float64(r[c]) + np.float64(s[c]) + np.float64(w[c]))
         for c in range(9):
-            J[i, c] -= INV4PI * (np.float64(r[3 + c]) + np.float64(s[3 + c]))
+            J[i, c] -= INV4PI * (np.float64(r[3 + c]) + np.float64(s[3 + c])
+                                 + np.float64(w[3 + c]))
 
 
 @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
 def p2p(kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, alpha, beta,
-        tleaves, tstart, tcount, tcenter, sstart, scount, ptr, src, skip_self, ksig,
-        blocks, single, u, J):
+        tleaves, tstart, tcount, tcenter, sstart, scount, ptr, src, cptr, csrc, skip_self,
+        ksig, blocks, single, u, J):
     """Add the near-field velocity ``u`` (M, 3) and gradient ``J`` (M, 9) at the sorted targets.
 
     ``ptr``/``src`` list the source leaves of every target cell (CSR over the target cells);
@@ -427,7 +458,7 @@ def p2p(kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, alpha, b
             if single:
                 _p2p_leaf_f32(tleaves[li], kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2,
                               sis1, sis2, alpha, beta, tstart, tcount, tcenter, scount, ptr,
-                              src, skip_self, ksig, blocks, u, J)
+                              src, cptr, csrc, skip_self, ksig, blocks, u, J)
             else:
                 _p2p_leaf(tleaves[li], kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1,
                           sis2, alpha, beta, tstart, tcount, tcenter, scount, ptr, src,

@@ -178,7 +178,8 @@ class Octree:
     With ``sigma_classes`` and core sizes spread over more than ``SIGMA_CLASS_RATIO``, the
     points of every leaf are ordered by core-size class (bins of that ratio in σ), Morton order
     within a class, so that consecutive points of a leaf have similar cores (the near field's
-    source blocks, ``_nearfield.source_blocks``, then carry a σ_max that fits all of them).
+    source blocks, ``_nearfield.source_blocks``, then carry a σ_max that fits all of them);
+    ``classes`` says whether that was done.
     """
 
     def __init__(self, x, sigma, leaf_size, sigma_classes=False):
@@ -194,8 +195,9 @@ class Octree:
         nlev = int(self.level[-1]) + 1
         self.level_start = np.searchsorted(self.level, np.arange(nlev + 1)).astype(np.int64)
         self.leaves = np.nonzero(self.nchild == 0)[0].astype(np.int64)
-        if sigma_classes and self.sigma.size and \
-                self.sigma.max() > SIGMA_CLASS_RATIO * self.sigma.min():
+        self.classes = bool(sigma_classes and self.sigma.size
+                            and self.sigma.max() > SIGMA_CLASS_RATIO * self.sigma.min())
+        if self.classes:
             self._sort_leaves_by_sigma()
 
     def _sort_leaves_by_sigma(self):

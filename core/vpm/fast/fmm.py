@@ -59,6 +59,16 @@ BLOCK_SIZE = 16
 KSIG_TOL = 10.0
 KSIG_TOL_MAX = 0.1
 KSIG_TOL_ALGEBRAIC = 1.0
+# float32 Gaussian-erf near field with core sizes spread over more than the tree's
+# SIGMA_CLASS_RATIO (so the cells' sigma_max, set by the largest cores, puts most near pairs
+# far beyond the regularisation distance of the smaller ones): leaves that pass the convergence
+# criterion and are at least KFAR pair cores apart (but not k_sigma) are far (M2L) plus a
+# correction row (regularised minus singular kernel, for the pairs within k_sigma cores;
+# ``_traverse``). At rho = 2.5 the singular field is 1.11x the regularised one in u and 1.4x in
+# the gradient term, which bounds how much the M2L error of such a pair of leaves can grow.
+# With uniform cores it is not used: the leaf-level M2L it adds cost more than it saved there
+# (measured, docs/theory_fast.md).
+KFAR = 2.5
 
 
 def near_precision(kernel_id, accuracy, precision="auto", min_sigma=1.0):
@@ -128,7 +138,7 @@ def _cutoff(kernel_id, tol):
 class _Plan:
     """Trees and interaction lists for one (targets, sources) configuration."""
 
-    def __init__(self, tx, sx, ssig, tsig, kernel_id, accuracy, leaf_size):
+    def __init__(self, tx, sx, ssig, tsig, kernel_id, accuracy, leaf_size, kfar=None):
         self.p, self.theta = fmm_settings(accuracy)
         ktol = KSIG_TOL if kernel_id in (kernels.GAUSSIAN, kernels.GAUSSIAN_ERF) \
             else KSIG_TOL_ALGEBRAIC
@@ -142,9 +152,14 @@ class _Plan:
         else:
             self.ttree = Octree(tx, np.zeros(tx.shape[0]) if tsig is None else tsig, leaf_size)
         t, s = self.ttree, self.stree
-        far, near = dual_traverse(t.center, t.radius, t.smax, t.child0, t.nchild,
-                                  s.center, s.radius, s.smax, s.child0, s.nchild,
-                                  self.theta, self.ksig)
+        if kfar is None or not self.stree.classes:
+            kfar = self.ksig
+        self.kfar = min(float(kfar), self.ksig)
+        far, near, corr = dual_traverse(t.center, t.radius, t.smax, t.child0, t.nchild,
+                                        s.center, s.radius, s.smax, s.child0, s.nchild,
+                                        self.theta, self.ksig, self.kfar)
+        cb = corr[:, 1]
+        self.n_corr_pairs = int(np.sum(t.count[corr[:, 0]] * s.count[cb]))
         self.n_far = far.shape[0]
         nb = np.where(near[:, 1] < 0, -near[:, 1] - 1, near[:, 1])
         pairs = t.count[near[:, 0]] * s.count[nb]
@@ -152,6 +167,7 @@ class _Plan:
         self.n_near_singular = int(np.sum(pairs[near[:, 1] < 0]))
         self.far_ptr, self.far_src = to_csr(far, t.n_cells)
         self.near_ptr, self.near_src = to_csr(near, t.n_cells)
+        self.corr_ptr, self.corr_src = to_csr(corr, t.n_cells)
 
 
 def induced_velocity_gradient_fast(targets_x, src_x, src_gamma, src_sigma, kernel_id,
@@ -219,7 +235,9 @@ def induced_velocity_gradient_fast(targets_x, src_x, src_gamma, src_sigma, kerne
         if stats is not None:
             stats["t_" + name] = clock[-1] - clock[-2]
 
-    plan = _Plan(tx, sx, ssig, tsig, kid, accuracy, int(leaf_size))
+    single = near_prec == "float32"
+    kfar = KFAR if single and kid == kernels.GAUSSIAN_ERF else None
+    plan = _Plan(tx, sx, ssig, tsig, kid, accuracy, int(leaf_size), kfar)
     lap("plan")
     s, t = plan.stree, plan.ttree
     tab = tables(plan.p)
@@ -252,15 +270,16 @@ def induced_velocity_gradient_fast(targets_x, src_x, src_gamma, src_sigma, kerne
             np.ascontiguousarray(gs[:, 1]), np.ascontiguousarray(gs[:, 2]), s.sigma * s.sigma,
             1.0 / s.sigma, 1.0 / (s.sigma * s.sigma))
     p2p(kid, t.x, ts2, *cols, alpha, beta, t.leaves, t.start, t.count, t.center, s.start,
-        s.count, plan.near_ptr, plan.near_src, bool(skip_self), plan.ksig, blocks,
-        near_prec == "float32", u_s, j_s)
+        s.count, plan.near_ptr, plan.near_src, plan.corr_ptr, plan.corr_src, bool(skip_self),
+        plan.ksig, blocks, single, u_s, j_s)
     lap("p2p")
     out_u[t.order] += u_s
     out_J[t.order] += j_s.reshape(m, 3, 3)
     if stats is not None:
         stats.update(p=plan.p, theta=plan.theta, k_sigma=plan.ksig, n_src_cells=s.n_cells,
                      n_tgt_cells=t.n_cells, n_far=plan.n_far, n_near_pairs=plan.n_near_pairs,
-                     n_near_singular=plan.n_near_singular, near_precision=near_prec)
+                     n_near_singular=plan.n_near_singular, n_corr_pairs=plan.n_corr_pairs,
+                     k_far=plan.kfar, near_precision=near_prec)
     return out_u, out_J
 
 
