@@ -111,8 +111,9 @@ RING = ["run.dt=20", "engine.vpm.integrator=euler", "engine.vpm.relaxation=none"
 CASES = [("vortex_ring", 30, RING, 13, 12), ("leapfrog", 40, ["run.dt=1"], 16, 15)]
 
 
-def run_cli(tmp_path: Path, case: str, steps: int, sets: list[str], name: str) -> dict:
-    args = ["run", case, "-q", "--out", str(tmp_path / name)]
+def run_cli(tmp_path: Path, case: str, steps: int, sets: list[str], name: str,
+            *extra: str) -> dict:
+    args = ["run", case, "-q", "--out", str(tmp_path / name), *extra]
     for s in [f"run.steps={steps}", "engine.vpm.blowup_growth=null", "plugins.log.enabled=false",
               "plugins.vtk.enabled=false", *sets]:
         args += ["--set", s]
@@ -139,3 +140,16 @@ def test_without_the_bound_the_ring_runs_on_to_absurd_strengths(tmp_path):
                       "free")
     assert summary["exit_code"] == 0 and summary["status"] == "OK"
     assert abs(summary["figures"]["enstrophy"]) > 1e6  # the unperturbed ring's: 134
+
+
+def test_the_bound_restarts_with_the_field(tmp_path):
+    """Its running mean is in the field's meta, so the checkpoint carries it: the ring
+    resumed from tick 10 stops at the same step with the same message (reference: the
+    uninterrupted run, exact string)."""
+    first = run_cli(tmp_path, "vortex_ring", 30, RING, "run")
+    assert run_cli(tmp_path, "vortex_ring", 30, RING, "ckpt", "--checkpoint-every",
+                   "5")["exit_code"] == 1
+    resumed = CliRunner().invoke(app, ["resume", str(tmp_path / "ckpt"), "-q"])
+    assert resumed.exit_code == 1, resumed.output
+    again = json.loads((tmp_path / "ckpt-from-10" / "summary.json").read_text())
+    assert again["plugins"]["aero"]["message"] == first["plugins"]["aero"]["message"]
