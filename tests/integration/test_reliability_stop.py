@@ -5,7 +5,8 @@ next tick (reference: ``summary.json``'s ``steps`` + 1, the tick after the last 
 one, not a multiple of the period), the exit code is the signal's (143, 130) and
 ``vortexhub resume`` gives the figures of the same scenario run straight through in this
 process (``==`` on every figure). A plugin that does not return within the grace is still
-stopped there and named, and the periodic checkpoint stays.
+stopped there and named, and the periodic checkpoint stays. The same through the swept
+wing's engine, where the signal lands in a numba step.
 
 The scenario: the free-fall JSBSim body and a local ``slow`` plugin (``slow.py``, written
 here) that sleeps 10 ms in every ``do_step`` (so the signal lands inside a participant's
@@ -99,11 +100,13 @@ def scenario(tmp_path: Path, hang_at: int = -1) -> Path:
     return path
 
 
-def signalled_run(path: Path, out: Path, sig: int, timeout: float = 120.0):
+def signalled_run(path: Path | str, out: Path, sig: int, timeout: float = 120.0,
+                  every: int = EVERY, sets: tuple[str, ...] = ()):
     """``vortexhub run`` as a child; ``sig`` to its PID 0.2 s after its first checkpoint."""
     exe = Path(sys.executable).with_name("vortexhub")
-    proc = subprocess.Popen([str(exe), "run", str(path), "-q", "--checkpoint-every",
-                             str(EVERY), "--out", str(out)], stdout=subprocess.PIPE,
+    extra = [a for s in sets for a in ("--set", s)]
+    proc = subprocess.Popen([str(exe), "run", str(path), "-q", *extra, "--checkpoint-every",
+                             str(every), "--out", str(out)], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True,
                             env={**os.environ, "COLUMNS": "200"})
     try:
@@ -164,3 +167,20 @@ def test_a_call_that_does_not_return_is_still_stopped_after_the_grace(tmp_path):
     assert summary["plugins"]["slow"]["message"] == (
         f"terminated by SIGTERM while in do_step at tick {EVERY}")
     assert checkpoint_tick(out) == EVERY
+
+
+def test_an_engine_run_stopped_in_its_step_resumes_exactly(tmp_path):
+    """The swept wing (12 steps, checkpoints every 4): SIGTERM lands in the engine's step (most
+    of a tick's time); the step completes, the final checkpoint follows, and the resumed run's
+    figures equal the straight run's in this process."""
+    out, sets = tmp_path / "run", ("run.steps=12",)
+    rc, stdout, err = signalled_run("swept_wing", out, signal.SIGTERM, every=4, sets=sets)
+    assert rc == 143, stdout + err
+    summary = json.loads((out / "summary.json").read_text())
+    tick = checkpoint_tick(out)
+    assert tick == summary["steps"] + 1 and 4 < tick <= 12
+    resumed = CliRunner().invoke(app, ["resume", str(out), "-q"])
+    assert resumed.exit_code == 0, resumed.output
+    again = json.loads((tmp_path / f"run-from-{tick}" / "summary.json").read_text())
+    straight = Simulation("swept_wing", list(sets), out=tmp_path / "straight").run().summary
+    assert again["figures"] == straight["figures"]
