@@ -391,6 +391,7 @@ class Simulation:
         finally:
             if self._log is not None:
                 self._log.close()
+            remove_scratch(self.run_dir)  # no participant is finalized: unzipped FMUs too
             os._exit(1)
 
     def save_checkpoint(self, path: str | Path | None = None) -> Path:

@@ -8,12 +8,14 @@ test, which must still be empty afterwards (the unzipped FMU used to go there th
 ``fmpy.extract``'s ``mkdtemp``, and stayed after a native hang: the watchdog's exit finalizes
 no participant); the FMU's ``modelDescription.xml`` is seen under ``<run>/.tmp/struct/fmu/``
 while the run goes; no ``.tmp`` in the folder of a SIGTERM'd run (plain and ``isolate:
-process``) or of a resumed one. Waits are bounded and every child is killed by its PID in a
-``finally``.
+process``), of a native hang ended by the watchdog, or of a resumed one; a SIGKILL'd run's
+``.tmp`` stays in its folder until ``resume``. Waits are bounded and every child is killed
+by its PID in a ``finally``.
 """
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -94,30 +96,60 @@ def test_a_sigtermed_fmu_run_leaves_no_temporary_folder(tmp_path, isolate):
     assert (out / "summary.json").exists()
 
 
-def test_a_native_hang_leaves_its_fmu_inside_the_run_folder_and_resume_removes_it(tmp_path):
-    """The watchdog ends a native hang with os._exit(1), finalizing no participant: the
-    unzipped FMU stays, but in <run>/.tmp; resume (no hang this time) removes it."""
+def hang_scenario(tmp_path: Path, deadline_s: float) -> Path:
     (tmp_path / "hang.py").write_text(HANG)
     path = tmp_path / "scratch.yaml"
-    path.write_text(dedent("""\
+    path.write_text(dedent(f"""\
         case: scratch
-        run: {name: scratch, dt: 0.01, steps: 8}
+        run: {{name: scratch, dt: 0.01, steps: 8}}
         plugins:
-          src: {use: "hang:Hang", deadline_s: 0.5}
+          src: {{use: "hang:Hang", deadline_s: {deadline_s}}}
           struct:
             use: fmu
             config:
               fmu: smd_torsion
               fmi_version: 3
-              parameters: {m: 0.25, c: 3.0, k: 100.0}
-              inputs: {F: {signal: src/F, unit: N*m}}
-              outputs: {x: {signal: struct/x, unit: rad}}
+              parameters: {{m: 0.25, c: 3.0, k: 100.0}}
+              inputs: {{F: {{signal: src/F, unit: N*m}}}}
+              outputs: {{x: {{signal: struct/x, unit: rad}}}}
         """))
+    return path
+
+
+def test_a_native_hang_leaves_no_temporary_folder(tmp_path):
+    """The watchdog ends a native hang with os._exit(1), finalizing no participant (the
+    unzipped FMU used to stay in TMPDIR): it removes the run's .tmp itself."""
     tmpdir, out = tmp_path / "tmp", tmp_path / "run"
     tmpdir.mkdir()
-    rc = child(["run", str(path), "-q", "--checkpoint-every", "2", "--out", str(out)], tmpdir,
+    rc = child(["run", str(hang_scenario(tmp_path, 0.5)), "-q", "--out", str(out)], tmpdir,
                env={"SCRATCH_HANG_AT": "5"})
     assert rc == 1
+    assert list(tmpdir.iterdir()) == []
+    assert not (out / ".tmp").exists()
+    assert json.loads((out / "summary.json").read_text())["status"] == "FAILED"
+
+
+def test_a_killed_run_leaves_its_fmu_inside_the_run_folder_and_resume_removes_it(tmp_path):
+    """SIGKILL (nothing of the run executes): the unzipped FMU stays, but in <run>/.tmp, not
+    in TMPDIR; resume (no hang this time) removes it."""
+    tmpdir, out = tmp_path / "tmp", tmp_path / "run"
+    tmpdir.mkdir()
+    exe = Path(sys.executable).with_name("vortexhub")
+    proc = subprocess.Popen([str(exe), "run", str(hang_scenario(tmp_path, 600.0)), "-q",
+                             "--checkpoint-every", "2", "--out", str(out)],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            env={**os.environ, "TMPDIR": str(tmpdir), "SCRATCH_HANG_AT": "5"})
+    try:
+        deadline = time.monotonic() + 120
+        while not (out / "checkpoint.pkl").exists() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        time.sleep(0.5)  # in the hang at tick 5 (ticks are 10 ms)
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait(30)
+    finally:
+        if proc.poll() is None:
+            os.kill(proc.pid, signal.SIGKILL)
+            proc.wait(10)
     assert list(tmpdir.iterdir()) == []
     assert (out / ".tmp" / "struct" / "fmu" / "modelDescription.xml").exists()
     resumed = CliRunner().invoke(app, ["resume", str(out), "-q"])
