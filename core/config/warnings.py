@@ -13,7 +13,13 @@
   degrade: the rotor scenarios use 10°; a typo in ``run.dt`` shows up here);
 - a wing that travels more than :data:`MAX_CHORDS_PER_STEP` mean chords per engine step at
   the speed of ``engine.state.v_N`` (or ``reference_speed``) relative to ``freestream_N``
-  (the swept wing uses 1/4; ``dt: 10`` on it is 1000 chords);
+  (the swept wing uses 1/4; ``dt: 10`` on it is 1000 chords), the step being ``run.dt``
+  times the engine plugin's period;
+- a fixed core size ``engine.wake.sigma`` wider than :data:`MAX_SIGMA_CHORDS` mean chords of
+  a shedding surface (the near wake is smeared over the wing), or narrower than
+  :data:`MIN_OVERLAP` times the spacing of the particles it sheds at that speed,
+  ``speed * dt / p_per_step`` (the cores do not overlap: the wake is not a sheet; the
+  packaged wings use overlap 2);
 - a surface of more than :data:`MAX_ELEMENTS` lattice elements (``n_span * n_chord``; the
   dense solve holds 8 n^2 bytes and costs n^3: 2 000 000 spanwise elements is 32 TB);
 - a particle budget (``vpm.max_particles``) whose buffer, at :data:`BYTES_PER_PARTICLE`, would
@@ -43,6 +49,10 @@ _REPLAY = "vortexhub.plugins.replay.player."  # publishes recorded signals
 MAX_ROTOR_STEP_DEG = 20.0
 #: Largest travel per engine step that is not warned about [mean chords].
 MAX_CHORDS_PER_STEP = 1.0
+#: Largest fixed core size of the shed particles that is not warned about [mean chords].
+MAX_SIGMA_CHORDS = 1.0
+#: Smallest fixed core size that is not warned about [spacings of the shed particles].
+MIN_OVERLAP = 1.0
 #: Largest lattice of one surface that is not warned about [elements].
 MAX_ELEMENTS = 20_000
 #: Memory per particle of the field with the solver's work arrays [bytes] (the buffer's
@@ -139,8 +149,8 @@ def _wing_warnings(scenario: Any) -> list[str]:
     vehicle = getattr(engine, "vehicle", None) if engine is not None else None
     if vehicle is None:
         return []
-    entry = scenario.plugins.get("engine")
-    dt = float(scenario.run.dt) * (getattr(entry, "period", 1) or 1)
+    period = _engine_period(scenario)
+    dt = float(scenario.run.dt) * period
     rel = [a - b for a, b in zip(engine.state.v_N, engine.freestream_N, strict=True)]
     speed = max(sum(c * c for c in rel) ** 0.5, float(engine.reference_speed or 0.0))
     f, out, shed = scenario.file, [], 0
@@ -152,6 +162,7 @@ def _wing_warnings(scenario: Any) -> list[str]:
                        f"({speed:g} m/s x dt {dt:g} s, chord {chord:.4g} m); more than "
                        f"{MAX_CHORDS_PER_STEP:g} makes the wake and the unsteady loads "
                        "meaningless (the swept wing uses 1/4: check run.dt)")
+        out += _core_warnings(f, key, engine.wake, chord, speed, dt, sc)
         n = int(sc.n_span) * int(sc.n_chord)
         if n > MAX_ELEMENTS:
             out.append(f"{f}: {key}: {n:,} lattice elements (n_span x n_chord); the dense "
@@ -165,12 +176,41 @@ def _wing_warnings(scenario: Any) -> list[str]:
         out.append(f"{f}: engine.vpm.max_particles: {budget:,} particles take about "
                    f"{budget * BYTES_PER_PARTICLE / 1e9:.3g} GB at full size, more than half "
                    f"this machine's {memory / 1e9:.3g} GB")
-    steps = int(scenario.run.n_steps) // (getattr(entry, "period", 1) or 1)
+    steps = int(scenario.run.n_steps) // period
     if shed and engine.wake.max_length is None and shed * steps > budget:
         out.append(f"{f}: engine.vpm.max_particles: the wings shed at least {shed:,} "
                    f"particles per step, {shed * steps:,} over {steps:,} steps: the run "
                    f"stops when the field reaches the budget of {budget:,} (raise it, or "
                    "give wake.max_length)")
+    return out
+
+
+def _engine_period(scenario: Any) -> int:
+    """The engine plugin's period [ticks]: the plugin made from the ``engine:`` block is named
+    ``aero`` (``use: engine``)."""
+    entry = next((e for e in scenario.plugins.values() if getattr(e, "use", None) == "engine"),
+                 scenario.plugins.get("aero"))
+    return int(getattr(entry, "period", 1) or 1)
+
+
+def _core_warnings(f: Any, key: str, wake: Any, chord: float | None, speed: float, dt: float,
+                   sc: Any) -> list[str]:
+    """A fixed ``wake.sigma`` against one shedding surface's chord and particle spacing."""
+    sigma = getattr(wake, "sigma", None)
+    if sigma is None or not getattr(sc, "shed_wake", True):
+        return []
+    out = []
+    if chord and sigma > MAX_SIGMA_CHORDS * chord:
+        out.append(f"{f}: engine.wake.sigma: cores of {sigma:g} m are {sigma / chord:.3g} mean "
+                   f"chords of {key} ({chord:.4g} m); more than {MAX_SIGMA_CHORDS:g} smears "
+                   "the near wake over the wing")
+    spacing = speed * dt / int(wake.p_per_step)
+    if spacing > 0.0 and sigma < MIN_OVERLAP * spacing:
+        out.append(f"{f}: engine.wake.sigma: cores of {sigma:g} m are {sigma / spacing:.3g} "
+                   f"times the spacing of the particles {key} sheds ({spacing:.4g} m = "
+                   f"{speed:g} m/s x dt {dt:g} s / p_per_step {int(wake.p_per_step)}); below "
+                   f"{MIN_OVERLAP:g} the cores do not overlap and the wake is no sheet (the "
+                   "packaged wings use overlap 2: raise sigma or p_per_step, or lower run.dt)")
     return out
 
 
@@ -192,10 +232,7 @@ def _rotor_step_warnings(scenario: Any) -> list[str]:
     vehicle = getattr(engine, "vehicle", None) if engine is not None else None
     if vehicle is None or not vehicle.rotors:
         return []
-    entry = next((e for e in scenario.plugins.values() if getattr(e, "use", None) == "engine"),
-                 scenario.plugins.get("aero"))  # the plugin made from the engine block
-    period = getattr(entry, "period", 1) or 1
-    dt = float(scenario.run.dt) * period
+    dt = float(scenario.run.dt) * _engine_period(scenario)
     published = _published_rpm(scenario)
     out = []
     for name, rc in vehicle.rotors.items():
