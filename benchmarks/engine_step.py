@@ -41,6 +41,9 @@ from vortexhub.core.vpm.field import ParticleField
 from vortexhub.core.vpm.solver import VPMSolver
 
 DEFAULT_TARGETS = (10_000, 20_000, 40_000, 80_000, 120_000, 160_000, 200_000)
+#: issue 20's target [CPU s per 1000 particles per RK3 step], and the figures it started from
+TARGET = 0.05
+BASELINE = "0.09-0.12 (issue 20, 8k-120k); 0.115 at 21k with --p-per-step 4 (2026-12-17, load 1.5)"
 
 
 def machine() -> str:
@@ -145,6 +148,7 @@ def main(argv: list[str] | None = None) -> None:
         n, w, c, lw, lc = rows.mean(axis=0)
         print(f"{n:9.0f} {w:10.3f} {c:9.3f} {100 * lw / w:8.2f} {100 * lc / c:8.2f} "
               f"{c / (n / 1000):9.4f}  {load()}", flush=True)
+    print(f"target <= {TARGET} CPU s per 1000 particles per RK3 step; baseline {BASELINE}")
     print(f"{k} steps in {time.perf_counter() - t_start:.0f} s wall")
 
 
