@@ -112,9 +112,11 @@ def check_wing(steps, accuracy, calls, tmp_path):
     n_direct = calls["direct"]
     cl_f, cd_f, n_f = wing_figures("fast", steps, accuracy, tmp_path / "fast")
     # the wake (every VPM stage and relaxation: 4 per step) runs on the fast evaluator; the
-    # few hundred control points may stay direct (vortexhub.core.vpm.evaluate.PROBE_DIRECT_PAIRS)
+    # few hundred probe points may stay direct (vortexhub.core.vpm.evaluate.PROBE_DIRECT_PAIRS);
+    # since the wake near field, a second direct sum per step: the newest rows' particles at
+    # the lattice's points, which core/engine/near_wake.py replaces by filaments
     assert calls["fast"] >= 4 * steps
-    assert calls["direct"] - n_direct <= steps
+    assert calls["direct"] - n_direct <= 2 * steps
     # the wake has grown to a few thousand particles, and the lift is the steady one
     # (Weber & Brebner CL = 0.238 at the end of the full run)
     assert n_d > 1000 and 0.2 < cl_d < 0.27
