@@ -3,12 +3,10 @@
 Issue 13 item 5: halving the step of ``swept_wing`` (same wake length: twice the steps, and no
 other key) changes CL by less than 0.3 % (the issue's tolerance). Reference: the scenario
 itself at dt/2 (a self-convergence check; the experiment is in test_wing_weber_sweep.py).
-The packaged scenario gives its Pedrizzetti relaxation per unit time
-(``engine.vpm.relax_rate``, 142.67 /s: the factor 0.3 per step at the packaged 2.5 ms, 0.163 at
-1.25 ms), so dt/2 keeps the relaxation's rate and only the step changes
-(docs/theory_wing.md "Time-step convergence": measured +0.09 % that way; +0.55 % with the
-factor 0.3 per step at both steps). Two full runs (about 10 s and 50 s on an idle 2-core
-machine).
+Measured (docs/theory_wing.md "Time-step convergence"): with the near wake as filaments (the
+default since issue 13 item 1) −0.19 % with the relaxation per step (``rlxf`` 0.3), −0.21 % with
+it per unit time (``engine.vpm.relax_rate`` 142.67 /s, the same 0.3 at 2.5 ms); before the
+filaments +0.55 % and +0.09 %. Two full runs (70-100 s each at load 8 on the 2-core machine).
 """
 
 import time
@@ -22,11 +20,7 @@ pytestmark = pytest.mark.validation
 
 
 def test_halving_dt_changes_cl_less_than_0p3_percent(tmp_path):
-    sc = load_scenario("swept_wing")
-    assert sc.engine.vpm.relax_rate is not None, (
-        "swept_wing gives its relaxation per step (rlxf): halving run.dt doubles its rate per "
-        "unit time; give engine.vpm.relax_rate [1/s]")
-    run = sc.run
+    run = load_scenario("swept_wing").run
     cl = {}
     for name, k in (("dt", 1), ("dt2", 2)):
         t0 = time.perf_counter()
