@@ -28,8 +28,8 @@ import numpy as np
 
 from vortexhub.core.aero.biot_savart import segments_normalwash_matrix, segments_velocity
 
-__all__ = ["Lattice", "SurfaceSlice", "build_lattice", "te_closure_segments", "with_segments",
-           "with_straight_wake"]
+__all__ = ["Lattice", "SurfaceSlice", "build_lattice", "te_closure_legs", "te_closure_segments",
+           "with_segments", "with_straight_wake"]
 
 
 @dataclass(frozen=True)
@@ -322,13 +322,47 @@ def with_straight_wake(lat: Lattice, direction: np.ndarray, length: float) -> La
     return out
 
 
-def te_closure_segments(lat: Lattice):
+def te_closure_segments(lat: Lattice, offset: np.ndarray | None = None):
     """Spanwise segments along the shedding trailing edges, one per strip.
 
     Segment i runs from ``te[i+1]`` to ``te[i]`` and belongs to the strip's last ring: with
     circulation ``Γ_i - Γ_i^prev`` it is the vortex shed at the trailing edge in the current step
     (the rear segment of Katz & Plotkin's last surface ring net of the first wake ring, §13.11),
     which makes the unsteady shedding implicit in the solve.
+
+    Parameters
+    ----------
+    lat : Lattice
+    offset : numpy.ndarray, shape (t, 3), optional
+        Displacement of every trailing-edge node [m]: the segments run between the displaced
+        nodes (the newest shed vortex a fraction of the step's gap behind the trailing edge,
+        ``wake.te_offset``); the ring's legs continued from the trailing edge to them are
+        :func:`te_closure_legs`.
+
+    Returns
+    -------
+    p1, p2 : numpy.ndarray, shape (k, 3)
+    owner : numpy.ndarray of int64, shape (k,)
+    """
+    te_all = lat.te if offset is None else lat.te + offset
+    p1, p2, owner = [], [], []
+    for s in lat.surfaces:
+        if not lat.te_shed[s.te0]:
+            continue
+        te = te_all[s.te_nodes]
+        p1.append(te[1:])
+        p2.append(te[:-1])
+        owner.append(lat.strip_last_ring[s.strips])
+    return _stacked(p1, p2, owner)
+
+
+def te_closure_legs(lat: Lattice, offset: np.ndarray):
+    """The legs of every shedding strip's last ring continued from the trailing edge by
+    ``offset`` (t, 3) [m], to the spanwise segments of :func:`te_closure_segments`.
+
+    Strip i's legs: ``te[i+1] -> te[i+1] + o[i+1]`` (downstream, as the ring's leg at node
+    i + 1) and ``te[i] + o[i] -> te[i]``, both owned by the strip's last ring, so that with the
+    displaced spanwise segment the ring is closed.
 
     Returns
     -------
@@ -340,9 +374,15 @@ def te_closure_segments(lat: Lattice):
         if not lat.te_shed[s.te0]:
             continue
         te = lat.te[s.te_nodes]
-        p1.append(te[1:])
-        p2.append(te[:-1])
-        owner.append(lat.strip_last_ring[s.strips])
+        o = offset[s.te_nodes]
+        ring = lat.strip_last_ring[s.strips]
+        p1 += [te[1:], te[:-1] + o[:-1]]
+        p2 += [te[1:] + o[1:], te[:-1]]
+        owner += [ring, ring]
+    return _stacked(p1, p2, owner)
+
+
+def _stacked(p1, p2, owner):
     if not p1:
         z = np.zeros((0, 3))
         return z, z.copy(), np.zeros(0, dtype=np.int64)

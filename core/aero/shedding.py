@@ -122,8 +122,8 @@ def near_field_per_step(lat: Lattice, gap: np.ndarray, overlap: float, p_min: in
 
 
 def trailing_particles(lat: Lattice, gamma_prev: np.ndarray, gap: np.ndarray,
-                       p_per_step: int | np.ndarray = 1,
-                       min_gamma: float = 0.0) -> ShedParticles:
+                       p_per_step: int | np.ndarray = 1, min_gamma: float = 0.0,
+                       offset: np.ndarray | None = None) -> ShedParticles:
     """Trailing-circulation particles of the shedding edges.
 
     Parameters
@@ -139,6 +139,9 @@ def trailing_particles(lat: Lattice, gamma_prev: np.ndarray, gap: np.ndarray,
         node (:func:`near_field_per_step`).
     min_gamma : float
         Nodes whose |Γ| is at most this [m^2/s] shed nothing.
+    offset : numpy.ndarray, shape (t, 3), optional
+        Where the gap starts, from each trailing-edge node [m] (``wake.te_offset`` of the
+        gap: the ring's legs reach that far in the solve); default at the node.
 
     Returns
     -------
@@ -148,7 +151,8 @@ def trailing_particles(lat: Lattice, gamma_prev: np.ndarray, gap: np.ndarray,
     """
     g_node = lat.te_trailing_gamma(gamma_prev)
     keep = lat.te_shed & (np.abs(g_node) > min_gamma)
-    te, d, g = lat.te[keep], gap[keep], g_node[keep]
+    te0 = lat.te if offset is None else lat.te + offset
+    te, d, g = te0[keep], gap[keep], g_node[keep]
     surf = _te_node_surface(lat)[keep]
     p = np.broadcast_to(np.asarray(p_per_step, dtype=np.int64), (lat.te.shape[0],))[keep]
     if te.shape[0] == 0 or not np.any(p >= 1):

@@ -135,6 +135,11 @@ class WakeSettings(StrictModel):
     min_gamma : float
         Trailing nodes and strips whose circulation (change) is at most this shed nothing
         [m^2/s].
+    te_offset : float
+        Where the vortex shed in a step starts, as a fraction of the step's wake gap behind the
+        trailing edge [1]: the solve's shed segment and the step's unsteady particles sit there,
+        the last rings' legs continue to it and the trailing particles fill the gap after it
+        (Katz & Plotkin §13.11: 0.2-0.3 of the step; 0 puts it on the trailing edge).
     near_field : NearFieldSettings
         The newest wake at the surfaces' own points (:class:`NearFieldSettings`; default
         ``mode: filaments``).
@@ -154,6 +159,7 @@ class WakeSettings(StrictModel):
     shed_starting: bool = True
     max_length: float | None = Field(default=None, gt=0)
     min_gamma: float = Field(default=0.0, ge=0)
+    te_offset: float = Field(default=0.25, ge=0.0, lt=1.0)
     near_field: NearFieldSettings = Field(default_factory=NearFieldSettings)
     sigma_rotor_surface: float | None = Field(default=None, gt=0)
     control: WakeControlSettings = Field(default_factory=WakeControlSettings)

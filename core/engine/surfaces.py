@@ -34,7 +34,13 @@ import numpy as np
 
 from vortexhub.core.aero.biot_savart import segments_velocity
 from vortexhub.core.aero.forces import StripLoads, lattice_loads
-from vortexhub.core.aero.lattice import Lattice, build_lattice, te_closure_segments, with_segments
+from vortexhub.core.aero.lattice import (
+    Lattice,
+    build_lattice,
+    te_closure_legs,
+    te_closure_segments,
+    with_segments,
+)
 from vortexhub.core.aero.lattice_solve import LatticeSystem, lattice_key
 from vortexhub.core.aero.nonlinear_ll import solve_polar_rows
 from vortexhub.core.aero.shedding import (
@@ -47,6 +53,7 @@ from vortexhub.core.config.engine import LatticeSettings, WakeSettings
 from vortexhub.core.engine.near_wake import near_wake_correction
 from vortexhub.core.engine.polar_strips import PolarStrips
 from vortexhub.core.engine.rotors import advance_azimuths, rotor_frames, spin_velocity
+from vortexhub.core.kinematics.frames import dcm_from_quat
 from vortexhub.core.kinematics.systems import kinematic_velocity
 from vortexhub.core.kinematics.vehicle import Vehicle, VehicleState
 from vortexhub.core.vpm.wake_control import apply_wake_control
@@ -168,9 +175,14 @@ class SurfaceCoupling:
         return build_lattice(nodes, self._names, self._eta, self._chords, self._shed,
                              eps=self.lattice_settings.core)
 
-    def _closed(self, lat: Lattice, closing: bool) -> Lattice:
-        """The lattice of the solve: with the trailing-edge closure when ``closing``."""
-        return with_segments(lat, *te_closure_segments(lat)) if closing else lat
+    def _closed(self, lat: Lattice, closing: bool, offset=None) -> Lattice:
+        """The lattice of the solve: with the trailing-edge closure when ``closing`` (the
+        spanwise segments at ``offset`` [m] behind the trailing edge, the legs continued to
+        them)."""
+        if not closing:
+            return lat
+        out = with_segments(lat, *te_closure_segments(lat, offset))
+        return out if offset is None else with_segments(out, *te_closure_legs(lat, offset))
 
     def _field_velocity(self, targets: np.ndarray) -> np.ndarray:
         """Velocity of the particle field at the lattice's points [m/s] (no freestream).
@@ -301,10 +313,14 @@ class SurfaceCoupling:
         n_shed = 0
         g_prev = self.gamma_prev if self.gamma_prev is not None else np.zeros(lat.n_elem)
         gap = wake_gap(lat.te, lat_prev.te, self.u_inf, dt)
+        # the newest shed vortex wake.te_offset of the gap behind the trailing edge, rounded to
+        # 0.1 nm: the round-off of the gap (positions in N grow with the flight) would otherwise
+        # change a body-frame matrix (matrix_frame B) every step and refactorise it
+        te_off = np.round(self.wake.te_offset * gap, 10) if self.wake.te_offset > 0.0 else None
         if not first:
             n_shed += self._add(trailing_particles(self._trailing_lattice(lat), g_prev, gap,
                                                    self._per_step(lat, gap),
-                                                   self.wake.min_gamma))
+                                                   self.wake.min_gamma, offset=te_off))
         n = lat.n_elem
         targets = np.concatenate([lat.cp, lat.bound_mid])
         u_vpm = self._field_velocity(targets) + self._near_wake(lat, targets)
@@ -312,8 +328,8 @@ class SurfaceCoupling:
         closing = not first or self.wake.shed_starting
         lat_solve = lat
         if closing:
-            c1, c2, c_owner = te_closure_segments(lat)
-            lat_solve = with_segments(lat, c1, c2, c_owner)
+            c1, c2, c_owner = te_closure_segments(lat, te_off)
+            lat_solve = self._closed(lat, True, te_off)
             # the known part, -Γ_(k-1), of the vortex shed in this step
             g_old = -g_prev[c_owner]
             u_cp = u_cp + segments_velocity(lat.cp, c1, c2, g_old, lat.eps)
@@ -338,15 +354,17 @@ class SurfaceCoupling:
             alpha_strip[lat.ring_strip[P]] = sol.alpha
         else:
             # the influence matrix in matrix_frame, refactorised only when its inputs change
+            off_B = None if te_off is None else te_off @ dcm_from_quat(state.q_NB)
             lat_A = lat_solve if self.matrix_frame == "N" else \
-                self._closed(self.lattice(veh.nodes_B(tilts)), closing)
+                self._closed(self.lattice(veh.nodes_B(tilts)), closing, off_B)
             gamma = self.system.solve(lattice_key(lat_A), lat_A.normalwash_matrix, rhs)
         if self.lattice_settings.relaxation < 1.0 and not first:
             r = self.lattice_settings.relaxation
             gamma = r * gamma + (1.0 - r) * g_prev
         if closing:
             # the unsteady particles start at the trailing edge; step 7 carries them off
-            shed = unsteady_particles(lat, gamma, g_prev, min_dgamma=self.wake.min_gamma)
+            shed = unsteady_particles(lat, gamma, g_prev, offset=te_off,
+                                      min_dgamma=self.wake.min_gamma)
             core = np.full(shed.x.shape[0], np.median(np.linalg.norm(gap[lat.te_shed], axis=1))
                            if lat.te_shed.any() else 0.0)
             n_shed += self._add(shed, core)

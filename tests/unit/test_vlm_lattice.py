@@ -14,7 +14,13 @@ import pytest
 
 from vortexhub.core.aero.biot_savart import segments_velocity
 from vortexhub.core.aero.forces import lattice_loads
-from vortexhub.core.aero.lattice import build_lattice, with_straight_wake
+from vortexhub.core.aero.lattice import (
+    build_lattice,
+    te_closure_legs,
+    te_closure_segments,
+    with_segments,
+    with_straight_wake,
+)
 from vortexhub.core.aero.shedding import trailing_particles, unsteady_particles, wake_gap
 from vortexhub.core.geometry.wing import WingGeometry, mesh_wing
 from vortexhub.core.kinematics.frames import dcm_from_euler, quat_from_euler
@@ -98,6 +104,29 @@ def test_symmetry_and_trailing_vorticity():
     # the starting vortex: -Γ along the trailing edge, spanwise
     seg = lat.te[1:] - lat.te[:-1]
     assert gam == pytest.approx(-gs[:, None] * seg)
+
+
+def test_shed_vortex_behind_the_trailing_edge_closes_every_ring():
+    """``wake.te_offset``: the solve's shed segment a fraction of the gap behind the trailing
+    edge, the last rings' legs continued to it. Reference: Kelvin, every ring a closed loop
+    (its segments' vectors sum to zero), and the particles of the gap starting at the offset."""
+    g = WingGeometry("w", span=2.489, root_chord=0.4978, sweep_deg=45.0, n_span=12)
+    _, _, lat, gamma = _steady(g, 4.2)
+    gap = np.tile([0.1, 0.0, 0.02], (lat.te.shape[0], 1))
+    off = 0.25 * gap
+    closed = with_segments(with_segments(lat, *te_closure_segments(lat, off)),
+                           *te_closure_legs(lat, off))
+    vec = closed.seg_coef[:, None] * (closed.seg_p2 - closed.seg_p1)
+    loop = np.zeros((lat.n_elem, 3))
+    np.add.at(loop, closed.seg_owner, vec)
+    assert np.abs(loop).max() < 1e-12
+    p1, p2, _ = te_closure_segments(lat, off)
+    assert p1 == pytest.approx(lat.te[1:] + off[1:]) and p2 == pytest.approx(lat.te[:-1] + off[:-1])
+    x0, _, _, _ = trailing_particles(lat, gamma, gap)
+    x1, g1, ln1, _ = trailing_particles(lat, gamma, gap, offset=off)
+    assert x1 - x0 == pytest.approx(np.tile(off[0], (x0.shape[0], 1)))
+    xu, _, _, _ = unsteady_particles(lat, gamma, np.zeros_like(gamma), offset=off)
+    assert xu == pytest.approx(0.5 * (lat.te[1:] + lat.te[:-1]) + off[0])
 
 
 def test_unsteady_term_is_three_quarters_of_chord():
