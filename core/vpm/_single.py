@@ -106,8 +106,10 @@ def exp_f32(x):
 
 
 @njit(cache=True, inline="always", fastmath=True, error_model="numpy")
-def erf_gh_f32(rho2):
-    """(G, H) of the Gaussian-erf kernel at ρ² (float32, branch-free); see the module doc."""
+def _erf_tail_f32(rho2):
+    """(ρ, 1/ρ, e, w) at ρ² (float32, branch-free): e = exp(-ρ²/2) and
+    w = 1 - g = e (erfcx(ρ/√2) + √(2/π) ρ), erfcx by its polynomial in t; e = 0 beyond
+    ρ = 6.5. The part the Gaussian-erf kernel and its difference from the singular one share."""
     rho = np.sqrt(rho2)
     bq = ONE + rho * INV_2SQRT2
     q = ONE / (rho * bq + TINY)
@@ -125,7 +127,14 @@ def erf_gh_f32(rho2):
     p = p * t + X2
     p = p * t + X1
     p = p * t + X0
-    g = ONE - e * (p + SQ2PI * rho)
+    return rho, inv_rho, e, e * (p + SQ2PI * rho)
+
+
+@njit(cache=True, inline="always", fastmath=True, error_model="numpy")
+def erf_gh_f32(rho2):
+    """(G, H) of the Gaussian-erf kernel at ρ² (float32, branch-free); see the module doc."""
+    rho, inv_rho, e, w = _erf_tail_f32(rho2)
+    g = ONE - w
     ir2 = inv_rho * inv_rho
     ir3 = ir2 * inv_rho
     g3_big = g * ir3
@@ -159,24 +168,7 @@ def erf_dgh_f32(rho2):
     branch-free), from 1 - g = e (erfcx(ρ/√2) + √(2/π) ρ), e = exp(-ρ²/2):
     -(1 - g)/ρ³ and (√(2/π) ρ³ e + 3 (1 - g))/ρ⁵, so the difference carries no cancellation;
     0 beyond ρ = 6.5 (as ``erf_gh_f32``)."""
-    rho = np.sqrt(rho2)
-    bq = ONE + rho * INV_2SQRT2
-    q = ONE / (rho * bq + TINY)
-    inv_rho = q * bq
-    t = (q * rho - T_MID) * INV_T_HALF
-    rr = min(rho2, RHO2_EXP_MAX)
-    e = exp_f32(-HALF * rr)
-    e = e if rho2 < RHO2_EXP_MAX else ZERO
-    p = X8
-    p = p * t + X7
-    p = p * t + X6
-    p = p * t + X5
-    p = p * t + X4
-    p = p * t + X3
-    p = p * t + X2
-    p = p * t + X1
-    p = p * t + X0
-    w = e * (p + SQ2PI * rho)
+    rho, inv_rho, e, w = _erf_tail_f32(rho2)
     ir2 = inv_rho * inv_rho
     ir3 = ir2 * inv_rho
     return -w * ir3, (SQ2PI * rho2 * rho * e + THREE * w) * ir3 * ir2
