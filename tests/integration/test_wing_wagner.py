@@ -9,23 +9,23 @@ two analytic 2-D references and an independent UVLM of the same model:
   - 0.335 exp(-0.3 s), s = 2 V t / c the distance travelled in semichords) for a flat plate
   started impulsively at α: CL(s) = 2π α φ(s) for t > 0 (the apparent mass of a step is an
   impulse at t = 0 only). A rectangular wing of aspect ratio 40 (80 uniform elements) stands in
-  for the plate. Measured (V dt = c/8, near wake as filaments, the default since issue 13
-  item 1): −6.1, −3.9, −3.8, −3.9 % at s = 1, 2, 5, 10 (the rigid-wake UVLM of
-  benchmarks/wing_unsteady.py: −6.4, −3.8, −3.6, −3.9 %; the apparent mass alone, −10.8, −6.2,
-  −4.5, −4.1 %). s = 1 misses the issue's 5 %: the newest wake vortex on the trailing edge is a
-  first-order step error there (the UVLM with it 0.25 V dt behind the trailing edge, Katz &
-  Plotkin's placement: −3.6 % at c/8 and c/16; a change of core/aero/shedding.py requested of
-  its owner), so s = 1 is a strict expected failure until then. The lead's 0.1 c is not fitted
-  to this case: it is the least-squares fit of the lumped vortex's transfer function to
-  Theodorsen's C(k), checked here too.
+  for the plate. Measured (V dt = c/8, the defaults: near wake as filaments, the vortex shed in
+  a step 0.25 of the step behind the trailing edge, ``wake.te_offset``): −3.4, −1.9, −2.9,
+  −3.5 % at s = 1, 2, 5, 10 (c/16: −3.8, −1.9, −2.8, −2.8 %; the rigid-wake UVLM of
+  benchmarks/wing_unsteady.py with the same offset: −3.6, −1.9, −2.7, −3.6 %). With the shed
+  vortex on the trailing edge (``te_offset: 0``, a first-order step error) s = 1 is −6.1 % and
+  its test a strict expected failure. The lead's 0.1 c is not fitted to this case: it is the
+  least-squares fit of the lumped vortex's transfer function to Theodorsen's C(k), checked
+  here too.
 - A wing pitching about its quarter chord at k = ω c/(2V) = 0.2 (α = 2° sin ωt, AR 20, 40
   elements, V dt = c/4), amplitude and phase of CL over the last cycle of 1.5, against the
-  same-model UVLM (the issue's check to keep; measured +0.0 %, +0.2°) and Theodorsen's
-  circulatory plus non-circulatory lift (measured −6.1 %, −1.2°: the AR 20 wing's smaller
-  circulatory lift, the UVLM's own −6.2 %, −1.3°; the 2-D lumped vortex is +1.0 %, −0.2°).
+  same-model UVLM shedding where the engine does (the issue's check to keep; measured −0.0 %,
+  +0.1°) and Theodorsen's circulatory plus non-circulatory lift (measured −3.6 %, +1.0°: the
+  AR 20 wing's smaller circulatory lift, the UVLM's own −3.6 %, +0.8°; the 2-D lumped vortex
+  is +1.0 %, −0.2°).
 Tolerances: 5 % in φ (the issue's); pitch amplitude 3 % and phase 2° against the UVLM, 8 %
-and 4° against Theodorsen (2-D: the 3-D wing is 6 % below it); the lead's fit within 0.01 c
-of 0.1 c.
+and 4° against Theodorsen (2-D: the 3-D wing is 4-6 % below it); the lead's fit within
+0.01 c of 0.1 c.
 """
 
 import numpy as np
@@ -104,9 +104,8 @@ TE_OFFSET = getattr(WakeSettings(), "te_offset", 0.0)
 
 
 @pytest.mark.xfail(TE_OFFSET == 0.0, strict=True,
-                   reason="newest wake vortex on the trailing edge: a step error at "
-                   "s = 1 (measured -6.1 % at V dt = c/8; 0.25 V dt behind it, the UVLM gives "
-                   "-3.6 %): docs/theory_wing.md 'Unsteady lift', core/aero/shedding.py")
+                   reason="wake.te_offset 0: the shed vortex on the trailing edge, a step error "
+                   "at s = 1 (measured -6.1 % at V dt = c/8; -3.4 % at the default 0.25)")
 def test_impulsive_start_published_lift_at_one_semichord(impulsive_start):
     """s = 1, where the lumped vortex's own lift is 6-7 % low even in 2-D with a fine step
     (its transfer function's lag, which the lead corrects: 2-D −1.9 %) and where the step
