@@ -16,6 +16,8 @@ Plotkin ch. 13), written here in plain numpy and sharing no code with the engine
 Run::
 
     python benchmarks/wing_unsteady.py [wagner] [pitch] [--uvlm-only] [--te-offset 0.25]
+
+The UVLM sheds where the engine does (``engine.wake.te_offset``, 0.25) unless told otherwise.
 """
 
 from __future__ import annotations
@@ -165,9 +167,13 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("cases", nargs="*", default=["wagner", "pitch"])
     ap.add_argument("--uvlm-only", action="store_true")
-    ap.add_argument("--te-offset", type=float, default=0.0,
-                    help="UVLM: newest wake vortex this fraction of V dt behind the trailing edge")
+    ap.add_argument("--te-offset", type=float, default=None,
+                    help="UVLM: newest wake vortex this fraction of V dt behind the trailing "
+                         "edge (default: the engine's wake.te_offset)")
     args = ap.parse_args()
+    if args.te_offset is None:
+        from vortexhub.core.config.engine import WakeSettings
+        args.te_offset = float(getattr(WakeSettings(), "te_offset", 0.0))
     models = [("uvlm", uvlm)] + ([] if args.uvlm_only else [("engine", None)])
     if "wagner" in args.cases:
         al, dt = np.radians(2.0), C / 8 / V
