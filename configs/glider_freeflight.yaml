@@ -3,10 +3,13 @@
 # geometry to JSBSim's state. No delay is needed on the loop: jsbsim is non-feedthrough.
 #
 # Release at trim. The trim was found with the engine alone in a prescribed level flight at
-# 13 m/s (60 steps of 8 ms, same wake settings): Cm about the reference point = +0.0148 at
-# alpha = 1.5 deg, -0.0445 at 3.0 deg, 0.00008 at 1.875 deg, where CL = 0.4488 and
-# CD = 0.02143. Hence gamma = -atan(CD / CL) = -2.734 deg and, with L = W cos(gamma) at
-# rho = 1.1117 kg/m^3 (ISA, 1000 m) and m = 2 kg, V = 14.01 m/s; pitch = gamma + alpha.
+# the release speed (60 steps of 8 ms, same wake settings, the engine's defaults: near wake as
+# filaments, shed vortex a quarter step behind the trailing edge): at 14.07 m/s Cm about the
+# reference point = +0.00813 at alpha = 1.75 deg, -0.00051 at 2.0 deg, -0.00917 at 2.25 deg,
+# so Cm = 0 at 1.985 deg, where CL = 0.4435 and CD = 0.02171. Hence
+# gamma = -atan(CD / CL) = -2.802 deg and, with L = W cos(gamma) at rho = 1.1117 kg/m^3 (ISA,
+# 1000 m) and m = 2 kg, V = 14.09 m/s; pitch = gamma + alpha. (A trim at 13 m/s gives 1.999 deg
+# and CL 0.4448: the wake's step length moves it. With the near field off it was 1.875 deg.)
 # Until release_time the glider flies that path unaccelerated (the hold loads cancel gravity)
 # while the wake develops behind it; then it flies freely.
 #
@@ -28,6 +31,6 @@ plugins:
     config:
       earth: flat
       # mass properties: the mass: block of the engine's vehicle (resource vehicle/mass)
-      initial: {altitude: 1000.0, airspeed: 14.01, alpha: 1.875deg, gamma: -2.734deg}
+      initial: {altitude: 1000.0, airspeed: 14.09, alpha: 1.985deg, gamma: -2.802deg}
       release_time: 0.6                      # [s]
       summary_window: 1.0                    # [s] glide figures averaged over the last second

@@ -28,7 +28,7 @@ plugins:
     config:
       earth: flat
       # mass properties: the mass: block of the engine's vehicle (resource vehicle/mass)
-      initial: {altitude: 1000.0, airspeed: 14.01, alpha: 1.875deg, gamma: -2.734deg}
+      initial: {altitude: 1000.0, airspeed: 14.09, alpha: 1.985deg, gamma: -2.802deg}  # glider_freeflight's trim
       release_time: 0.6                      # [s]
   ctrl:
     use: fmu
@@ -38,8 +38,8 @@ plugins:
       # elevator [rad] per pitch error [rad]; ki [1/s], kd [s]; command limited to +-15 deg
       parameters: {kp: 1.5, ki: 5.0, kd: 0.12, u_min: -0.26, u_max: 0.26}
       inputs:
-        # trim pitch = gamma + alpha = -0.859 deg
-        setpoint: {function: {type: step, t_step: 1.2, before: -0.859deg, after: 2.141deg},
+        # trim pitch = gamma + alpha = -0.817 deg
+        setpoint: {function: {type: step, t_step: 1.2, before: -0.817deg, after: 2.183deg},
                    signal: ctrl/pitch_target, unit: rad}
         measurement: {signal: vehicle/euler, index: 1, unit: rad}
         enable: {function: {type: step, t_step: 0.6, before: 0, after: 1}}
