@@ -79,6 +79,10 @@ class SurfaceStep:
         Where every rotor was at t_k (hub, axis, spin, azimuth).
     polar_iterations : int
         Newton iterations of the polar solve (0 without polar strips).
+    te_offset : numpy.ndarray, optional
+        Where the solve's shed segments sat behind the trailing-edge nodes [m] (t, 3), the
+        last rings' legs continued to them; None where they were on the trailing edge or
+        there was none.
     """
 
     lattice: Lattice
@@ -87,6 +91,7 @@ class SurfaceStep:
     n_shed: int
     rotors: list = None
     polar_iterations: int = 0
+    te_offset: np.ndarray | None = None
 
 
 class SurfaceCoupling:
@@ -377,7 +382,8 @@ class SurfaceCoupling:
                               drag=ls.drag, unsteady=ls.unsteady,
                               u_motion=self.u_inf + 0.5 * (u_kin_cp + u_kin_bm),
                               w_motion_prev=None if first else self._w_motion_prev)
-        self.last = SurfaceStep(lat, gamma, loads, n_shed, frames, iterations)
+        self.last = SurfaceStep(lat, gamma, loads, n_shed, frames, iterations,
+                                te_off if closing else None)
         self._pending = (nodes, gamma, (state, tilts, collective))
         return self.last
 
@@ -400,8 +406,14 @@ class SurfaceCoupling:
         if self.last is not None:
             lat = self.last.lattice
             mid, gdl = lat.segments_for_static_particles(self.last.gamma)
+            owner = lat.seg_owner
+            if self.last.te_offset is not None:  # the legs continued to the shed segment
+                p1, p2, leg_owner = te_closure_legs(lat, self.last.te_offset)
+                mid = np.concatenate([mid, 0.5 * (p1 + p2)])
+                gdl = np.concatenate([gdl, self.last.gamma[leg_owner][:, None] * (p2 - p1)])
+                owner = np.concatenate([owner, leg_owner])
             keep = np.linalg.norm(gdl, axis=1) > 0.0
-            field.add(mid[keep], gdl[keep], self._sigma_ring[lat.seg_owner][keep], static=True)
+            field.add(mid[keep], gdl[keep], self._sigma_ring[owner][keep], static=True)
         self.solver.step(dt, t, hold=self._near_wake_rows())
         field.clear_static()
         self._steps += 1

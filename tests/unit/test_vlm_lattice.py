@@ -162,3 +162,43 @@ def test_tilting_system_rotates_about_hinge():
     assert out[0] == pytest.approx(p[0])  # on the hinge line
     # nose up about +y: a point aft of the hinge goes down (+z in B)
     assert out[1] == pytest.approx([1.0 - np.cos(np.radians(10)), 0.0, np.sin(np.radians(10))])
+
+
+def test_the_continued_legs_are_embedded_with_the_surface():
+    """Step 7 embeds the last rings' legs continued to the shed segment (``wake.te_offset``)
+    as static particles with the lattice's segments, so the particle step sees unbroken
+    trailing vortex lines (reference: the segment count of the lattice plus two legs per
+    shedding strip, and the legs' strengths Γ of their ring times their vector)."""
+    from vortexhub.core.config.engine import LatticeSettings, WakeSettings
+    from vortexhub.core.config.vehicle import VehicleConfig, build_vehicle
+    from vortexhub.core.config.vpm import VPMSettings
+    from vortexhub.core.engine.surfaces import SurfaceCoupling
+    from vortexhub.core.vpm.solver import VPMSolver
+
+    veh = build_vehicle(VehicleConfig(surfaces={"wing": {"span": 2.0, "chord": 0.25,
+                                                         "n_span": 6}}))
+    solver = VPMSolver(VPMSettings(evaluator={"mode": "direct"}))
+    seen = []
+    step = solver.step
+
+    def spy(dt, t=None, hold=None):
+        f = solver.field
+        seen.append((int(f.static.sum()), f.x[f.static].copy(), f.gamma[f.static].copy()))
+        step(dt, t, hold=hold)
+
+    solver.step = spy
+    c = SurfaceCoupling(veh, WakeSettings(), LatticeSettings(), (0.0, 0.0, 0.0), solver)
+    q = quat_from_euler([0.0, np.radians(4.0), 0.0])
+    for k in range(2):
+        c.solve(k * 0.01, 0.01, VehicleState([10.0 * k * 0.01, 0, 0], q, [10.0, 0, 0],
+                                             np.zeros(3)), rho=1.2)
+        c.advance(k * 0.01, 0.01)
+    lat, gamma, off = c.last.lattice, c.last.gamma, c.last.te_offset
+    assert off is not None and np.linalg.norm(off, axis=1).max() == pytest.approx(0.025)
+    n_seg = int(np.count_nonzero(np.linalg.norm(lat.segments_for_static_particles(gamma)[1],
+                                                axis=1)))
+    n, x, g = seen[-1]
+    assert n == n_seg + 2 * lat.n_strips
+    p1, p2, owner = te_closure_legs(lat, off)
+    assert g[n_seg:] == pytest.approx(gamma[owner][:, None] * (p2 - p1))
+    assert x[n_seg:] == pytest.approx(0.5 * (p1 + p2))
