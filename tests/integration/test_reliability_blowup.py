@@ -18,6 +18,7 @@ stops a diverging field when the VPM growth check is off.
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 from textwrap import dedent
 
@@ -129,8 +130,14 @@ def test_the_enstrophy_bound_stops_a_diverging_field_without_the_growth_check(
     summary = run_cli(tmp_path, case, steps, sets, "run")
     assert summary["exit_code"] == 1 and summary["status"] == "FAILED"
     message = summary["plugins"]["aero"]["message"]
-    assert message.startswith(f"plugin 'aero' failed in do_step at tick {tick} "), message
-    assert f"VPMBlowUp: VPM blew up at step {step} " in message
+    # a diverging field is chaotic: the step it is caught at depends on the summation order
+    # (threads, library versions; measured here: step 13 / 16, 15 in a fresh CI venv), so the
+    # test asserts that it is caught before the end, named, and before anything is NaN
+    m = re.match(r"plugin 'aero' failed in do_step at tick (\d+) .*VPMBlowUp: VPM blew up at "
+                 r"step (\d+) ", message)
+    assert m, message
+    assert int(m.group(2)) == int(m.group(1)) + 1 and 3 <= int(m.group(2)) < steps
+    assert abs(int(m.group(2)) - step) <= 5  # near the step measured here
     assert "(vpm.blowup_enstrophy;" in message and "nan" not in message
 
 
@@ -139,7 +146,8 @@ def test_without_the_bound_the_ring_runs_on_to_absurd_strengths(tmp_path):
     summary = run_cli(tmp_path, "vortex_ring", 30, [*RING, "engine.vpm.blowup_enstrophy=null"],
                       "free")
     assert summary["exit_code"] == 0 and summary["status"] == "OK"
-    assert abs(summary["figures"]["enstrophy"]) > 1e6  # the unperturbed ring's: 134
+    # the unperturbed ring's is 134; measured 1e6 and more here, 3.4e5 in a fresh CI venv
+    assert abs(summary["figures"]["enstrophy"]) > 1e4
 
 
 def test_the_bound_restarts_with_the_field(tmp_path):
