@@ -162,6 +162,15 @@ class Lattice:
         net[~self.ring_first] -= gamma[prev[~self.ring_first]]
         return net
 
+    def surface_index(self, part: str) -> np.ndarray:
+        """Index in :attr:`surfaces` of every ring (``part="elems"``) or trailing-edge node
+        (``part="te_nodes"``), int64."""
+        n = self.n_elem if part == "elems" else self.te.shape[0]
+        out = np.empty(n, dtype=np.int64)
+        for i, s in enumerate(self.surfaces):
+            out[getattr(s, part)] = i
+        return out
+
     def strip_gamma(self, gamma: np.ndarray) -> np.ndarray:
         """Circulation leaving every strip at its trailing edge [m^2/s]."""
         return gamma[self.strip_last_ring]

@@ -53,14 +53,6 @@ def _empty() -> ShedParticles:
     return ShedParticles(z, z.copy(), np.zeros(0), np.zeros(0, dtype=np.int64))
 
 
-def _te_node_surface(lat: Lattice) -> np.ndarray:
-    """Index of the surface of every trailing-edge node, (t,) int."""
-    out = np.empty(lat.te.shape[0], dtype=np.int64)
-    for i, s in enumerate(lat.surfaces):
-        out[s.te_nodes] = i
-    return out
-
-
 def wake_gap(te: np.ndarray, te_prev: np.ndarray, u_inf: np.ndarray, dt: float) -> np.ndarray:
     """Downstream gap ``te_prev + u_inf dt - te`` [m] of every trailing-edge node, (t, 3)."""
     return te_prev + np.asarray(u_inf) * dt - te
@@ -153,7 +145,7 @@ def trailing_particles(lat: Lattice, gamma_prev: np.ndarray, gap: np.ndarray,
     keep = lat.te_shed & (np.abs(g_node) > min_gamma)
     te0 = lat.te if offset is None else lat.te + offset
     te, d, g = te0[keep], gap[keep], g_node[keep]
-    surf = _te_node_surface(lat)[keep]
+    surf = lat.surface_index("te_nodes")[keep]
     p = np.broadcast_to(np.asarray(p_per_step, dtype=np.int64), (lat.te.shape[0],))[keep]
     if te.shape[0] == 0 or not np.any(p >= 1):
         return _empty()

@@ -33,7 +33,13 @@ import numpy as np
 from vortexhub.core.aero.biot_savart import segments_velocity
 from vortexhub.core.vpm import direct
 
-__all__ = ["near_wake_correction"]
+__all__ = ["near_wake", "near_wake_correction"]
+
+
+def near_wake(field, step: int, rows: int) -> np.ndarray:
+    """Mask (n,) of the particles a surface shed in the last ``rows`` engine steps up to
+    ``step``: the near wake, evaluated as filaments and held from the relaxation."""
+    return (field.born > step - rows) & (field.origin >= 0)
 
 
 def near_wake_correction(field, kernel_id: int, targets: np.ndarray,
@@ -66,8 +72,8 @@ def near_wake_correction(field, kernel_id: int, targets: np.ndarray,
     out = np.zeros((targets.shape[0], 3))
     if field.n == 0 or rows < 1:
         return out
-    recent = np.flatnonzero((field.born > step - rows) & (field.origin >= 0)
-                            & ~field.static & (field.circulation > 0.0))
+    recent = np.flatnonzero(near_wake(field, step, rows) & ~field.static
+                            & (field.circulation > 0.0))
     if recent.size == 0:
         return out
     origin = field.origin[recent]

@@ -50,7 +50,7 @@ from vortexhub.core.aero.shedding import (
     wake_gap,
 )
 from vortexhub.core.config.engine import LatticeSettings, WakeSettings
-from vortexhub.core.engine.near_wake import near_wake_correction
+from vortexhub.core.engine.near_wake import near_wake, near_wake_correction
 from vortexhub.core.engine.polar_strips import PolarStrips
 from vortexhub.core.engine.rotors import advance_azimuths, rotor_frames, spin_velocity
 from vortexhub.core.kinematics.frames import dcm_from_quat
@@ -245,8 +245,7 @@ class SurfaceCoupling:
         nf = self.wake.near_field
         if nf.mode != "filaments":
             return None
-        f = self.solver.field
-        return (f.born > self._steps - nf.rows) & (f.origin >= 0)
+        return near_wake(self.solver.field, self._steps, nf.rows)
 
     def _near_wake(self, lat: Lattice, targets: np.ndarray) -> np.ndarray:
         """Filament-minus-blob velocity of the newest own wake at ``targets`` (control points
@@ -254,9 +253,7 @@ class SurfaceCoupling:
         nf = self.wake.near_field
         if nf.mode != "filaments":
             return 0.0
-        ring_surface = np.empty(lat.n_elem, dtype=np.int64)
-        for i, s in enumerate(lat.surfaces):
-            ring_surface[s.elems] = i
+        ring_surface = lat.surface_index("elems")
         return near_wake_correction(self.solver.field, self.solver.kernel_id, targets,
                                     np.concatenate([ring_surface, ring_surface]), self._steps,
                                     nf.rows, lat.eps)
