@@ -12,6 +12,7 @@ vpm:
   # relax_rate: 142.67           # [1/s]: factor 1 - exp(-rate·relax_every·dt), the same per s
   integrator: rk3                # rk3 (Williamson low-storage) | euler
   evaluator: {mode: auto, accuracy: 1.0e-4}
+  sfs: {model: none}             # none | constant | dynamic (subfilter-scale stretching)
 ```
 
 The equations and the meaning of each choice are in ``docs/theory_vpm.md``.
@@ -53,6 +54,43 @@ class EvaluatorSettings(StrictModel):
     accuracy: float = Field(default=1e-4, gt=0.0, lt=1.0)
     crossover_n: int | None = Field(default=None, ge=1)
     precision: Literal["auto", "float64", "float32"] = "auto"
+
+
+class SFSSettings(StrictModel):
+    """Subfilter-scale model of vortex stretching (``vortexhub.core.vpm.sfs``; Alvarez & Ning
+    2024, FLOWVPM's ``Estr`` with its pseudo-three-level dynamic procedure).
+
+    Parameters
+    ----------
+    model : {"none", "constant", "dynamic"}
+        No SFS term; dΓ/dt -= C σ³/ζ(0) E with a constant C; or C from the dynamic procedure.
+    C : float
+        Coefficient of ``constant`` [1] (FLOWVPM's ``ConstantSFS`` default 1).
+    alpha : float
+        ``dynamic``: test-filter width ratio α in (2/3, 1) [1]; the procedure's scaling
+        3α - 2 is 1 at α → 1 (FLOWUnsteady's rotor cases: 0.999).
+    rlxf : float
+        ``dynamic``: factor of the Lagrangian average per step (0, 1] [1] (Δt/T of the
+        averaging time T; FLOWVPM's default 0.005).
+    C_min, C_max : float
+        ``dynamic``: bounds of |C| [1] (FLOWUnsteady's rotor cases: 0 and 1).
+    clip_backscatter : bool
+        Set C = 0 where the term would add enstrophy (C Γ·E < 0).
+    """
+
+    model: Literal["none", "constant", "dynamic"] = "none"
+    C: float = Field(default=1.0, ge=0.0)
+    alpha: float = Field(default=0.999, gt=2.0 / 3.0, lt=1.0)
+    rlxf: float = Field(default=0.005, gt=0.0, le=1.0)
+    C_min: float = Field(default=0.0, ge=0.0)
+    C_max: float = Field(default=1.0, gt=0.0)
+    clip_backscatter: bool = True
+
+    @model_validator(mode="after")
+    def _bounds(self) -> SFSSettings:
+        if self.C_min > self.C_max:
+            raise ValueError(f"sfs: C_min {self.C_min} > C_max {self.C_max}")
+        return self
 
 
 class VPMSettings(StrictModel):
@@ -104,6 +142,8 @@ class VPMSettings(StrictModel):
         its values over the earlier steps (default 1e4; measured at most 1.21 on the packaged
         cases; null: off).
     evaluator : EvaluatorSettings
+    sfs : SFSSettings
+        Subfilter-scale stretching model (default none).
 
     The freestream is not a VPM setting: the engine's ``engine.freestream_N`` is passed to
     the solver (``VPMSolver(settings, field, freestream)``).
@@ -127,6 +167,7 @@ class VPMSettings(StrictModel):
     blowup_growth: float | None = Field(default=10.0, gt=1.0)
     blowup_enstrophy: float | None = Field(default=1e4, gt=1.0)
     evaluator: EvaluatorSettings = Field(default_factory=EvaluatorSettings)
+    sfs: SFSSettings = Field(default_factory=SFSSettings)
 
     @model_validator(mode="before")
     @classmethod
@@ -148,6 +189,11 @@ class VPMSettings(StrictModel):
             raise ValueError(f"evaluator.precision: 'float32' exists for the kernels "
                              f"'gaussian_erf' and 'singular' only, not {self.kernel!r}; use "
                              "'auto' or 'float64'")
+        if self.sfs.model != "none" and (self.kernel == "singular"
+                                          or self.stretching == "none"):
+            raise ValueError(f"sfs.model: {self.sfs.model!r} models the unresolved stretching "
+                             "of regularised cores: it needs a regularised kernel (not "
+                             "'singular') and stretching other than 'none'")
         if self.relax_rate is not None:
             if "rlxf" in self.model_fields_set:
                 raise ValueError("rlxf (a factor per step) and relax_rate (a rate per second) "

@@ -19,6 +19,10 @@ J              (n, 3, 3)  1/s         velocity gradient, J[i, a, b] = ∂u_a/∂
 dxdt_s         (n, 3)     m           integrator scratch (low-storage RK register of x)
 dgdt_s         (n, 3)     m^3/s       integrator scratch (register of Γ)
 dsdt_s         (n,)       m           integrator scratch (register of σ)
+sfs_E          (n, 3)     1/s²        SFS stretching sum E (``vortexhub.core.vpm.sfs``)
+sfs_C          (n,)       1           SFS model coefficient of the current step
+sfs_num        (n,)       m^6/s^3     dynamic SFS: Lagrangian average of the numerator
+sfs_den        (n,)       m^6/s^3     dynamic SFS: Lagrangian average of the denominator
 =============  =========  ==========  ===============================================
 
 Views are invalidated by growth (``add`` may reallocate): take them after adding. ``remove``
@@ -48,6 +52,10 @@ _COLUMNS = {
     "dxdt_s": ((3,), np.float64),
     "dgdt_s": ((3,), np.float64),
     "dsdt_s": ((), np.float64),
+    "sfs_E": ((3,), np.float64),
+    "sfs_C": ((), np.float64),
+    "sfs_num": ((), np.float64),
+    "sfs_den": ((), np.float64),
 }
 _DEFAULTS = {"origin": -1, "born": -1}
 _FORMAT = 1
@@ -174,7 +182,8 @@ class ParticleField:
         b["static"][s] = static
         b["origin"][s] = origin
         b["born"][s] = born
-        for name in ("u", "J", "dxdt_s", "dgdt_s", "dsdt_s"):
+        for name in ("u", "J", "dxdt_s", "dgdt_s", "dsdt_s", "sfs_E", "sfs_C", "sfs_num",
+                     "sfs_den"):
             b[name][s] = 0.0
         self._n += k
         return s

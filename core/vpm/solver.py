@@ -6,7 +6,9 @@ Step algorithm (``VPMSolver.step(dt, t)``), one call per engine step:
    b = 1/3, 15/16, 8/15; stage times t, t + dt/3, t + 3dt/4) or forward Euler. Each stage:
    evaluate u, ∇u of the whole field (free and static particles induce) at the particles
    (``vortexhub.core.vpm.evaluate``), add U∞(t_stage), form dx/dt, dΓ/dt, dσ/dt
-   (``equations.rates``, plus PSE when chosen) for the free particles, update the registers
+   (``equations.rates``, plus PSE when chosen, plus the subfilter-scale stretching term of
+   ``vpm.sfs``, ``vortexhub.core.vpm.sfs``, its coefficient set at the first stage) for the
+   free particles, update the registers
    q ← a q + dt f, y ← y + b q. Static particles keep x, Γ, σ.
 2. Relaxation every ``relax_every`` steps: re-evaluate ∇u at the new positions and relax Γ
    towards ω (FLOWVPM does the same extra evaluation after its RK3 step), with ``rlxf`` or,
@@ -32,7 +34,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from vortexhub.core.config.vpm import VPMSettings
-from vortexhub.core.vpm import equations, viscous
+from vortexhub.core.vpm import equations, sfs, viscous
 from vortexhub.core.vpm.evaluate import evaluate
 from vortexhub.core.vpm.field import ParticleField
 from vortexhub.core.vpm.kernels import KERNEL_IDS
@@ -127,12 +129,13 @@ class VPMSolver:
         if self._uinf is not None:
             f.u[...] += self.freestream(t_s)
 
-    def _rates(self, dgdt, dsdt) -> None:
+    def _rates(self, dgdt, dsdt, first_stage: bool = True) -> None:
         f = self.field
         s = self.settings
         nu_spread = s.nu if s.viscous == "core_spreading" else 0.0
         equations.rates(f.static, f.gamma, f.sigma, f.J, _STRETCH[s.stretching],
                         s.formulation == "reformulated", nu_spread, dgdt, dsdt)
+        sfs.add_sfs(f, s.sfs, self.kernel_id, s.stretching == "transposed", first_stage, dgdt)
         if s.viscous == "pse":
             pse = np.empty_like(dgdt)
             viscous.pse_rate(f.x, f.gamma, f.sigma, f.vol, s.nu, pse)
@@ -191,7 +194,7 @@ class VPMSolver:
         dsig = np.empty(f.n)
         for a, b, c in zip(_RK3_A, _RK3_B, _RK3_C, strict=True):
             self._evaluate_field(t0 + c * dt)
-            self._rates(dg, dsig)
+            self._rates(dg, dsig, first_stage=a == 0.0)
             qx[...] = a * qx + dt * f.u
             qg[...] = a * qg + dt * dg
             qs[...] = a * qs + dt * dsig

@@ -25,8 +25,11 @@ def _ring_field(n_azimuth=24, n_layers=0):
     return f
 
 
-def test_restart_is_bit_for_bit(tmp_path):
-    settings = VPMSettings(viscous="core_spreading", nu=1e-3)
+@pytest.mark.parametrize("sfs", ["none", "dynamic"])
+def test_restart_is_bit_for_bit(tmp_path, sfs):
+    # the dynamic SFS model's Lagrangian averages live in the field's columns, so a restart
+    # continues them
+    settings = VPMSettings(viscous="core_spreading", nu=1e-3, sfs={"model": sfs})
     a = VPMSolver(settings, _ring_field())
     for _ in range(4):
         a.step(0.02)

@@ -1,0 +1,362 @@
+"""Subfilter-scale (SFS) model of vortex stretching, with its dynamic coefficient.
+
+The LES reading of the VPM (Alvarez & Ning 2024, "Stable vortex particle method formulation
+for meshless large-eddy simulation", AIAA J. 62(2); FLOWVPM's ``Estr`` model and its
+pseudo-three-level dynamic procedure) adds to each particle's strength equation the
+dissipation of the stretching that the cores cannot resolve:
+
+    dΓ_p/dt = S_p - C_p σ_p³/ζ(0) E_p,
+    E_p     = Σ_q ζ_σq(|x_p - x_q|) (J_p - J_q)ᵀ Γ_q     (transposed; (J_p - J_q) Γ_q classic)
+
+with ζ_σ(r) = ζ(r/σ)/σ³ the kernel's vorticity distribution and J = ∇u at the particles.
+E is a near-field sum: ζ is negligible beyond ``RHO_CUT`` core sizes (Gaussian-erf:
+exp(-ρ²/2) = 3e-4 of ζ(0) at ρ = 4), so it runs over a cell list of the particles, in cell
+order, as E_p = J_pᵀ W_p - V_p with W_p = Σ_q ζ_σq Γ_q and V_p = Σ_q ζ_σq J_qᵀ Γ_q (two
+weighted vector sums per pair instead of a matrix difference).
+
+Model coefficient C_p (fixed over one step, computed at its first stage):
+
+- ``constant``: C_p = C.
+- ``dynamic`` (pseudo-three-level procedure): with a test filter α σ (α → 1),
+  nume = (3α - 2) Γ_p·(ΔJ_pᵀ Γ_p),  deno = Γ_p·(E_p^α - E_p) σ_p³/ζ(0),
+  where ΔJ_p = J_p(α σ) - J_p(σ) and E^α is E with ζ_ασ and the test-filter gradients. The
+  regularisation changes only pairs within a few cores, so ΔJ is summed over the same cell
+  list, to first order in 1 - α from the kernel's ∂/∂σ (``_gradient_change``): exact up to
+  the ``RHO_CUT`` truncation and O(1 - α), free of the fast evaluator's far-field error, and
+  without a second evaluation of the whole field. Numerator and denominator are Lagrangian
+  averages, n ← r n_new + (1 - r) n_old with r = ``rlxf`` per step (a new particle starts
+  its denominator at its first value), |C| held within [C_min, C_max] by moving the
+  numerator, and C_p = |n/d| (FLOWUnsteady's ``pseudo3level_positive``).
+- Backscatter clipping: C_p = 0 where C_p Γ_p·E_p < 0, so that the term only removes
+  enstrophy (d|Γ|²/dt = -2 C σ³/ζ(0) Γ·E ≤ 0).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from vortexhub.core.vpm.kernels import _INV_4PI, GAUSSIAN, WINCKELMANS, zeta
+
+#: Cut-off of the near-field sums [core sizes of the source]; ζ and the regularisation of
+#: the Gaussian-erf kernel are below 4e-4 of their peak beyond it.
+RHO_CUT = 4.0
+
+#: Cells per cut-off length: the sums scan (2k + 1)³ cells of side cut/k around each particle.
+CELLS_PER_CUT = 2
+_RANGE = range(-CELLS_PER_CUT, CELLS_PER_CUT + 1)
+_OFFSETS = np.array([(a, b, c) for a in _RANGE for b in _RANGE for c in _RANGE], dtype=np.int64)
+
+
+def cell_list(x, h):
+    """Particles binned in cubes of side ``h`` [m], in cell order.
+
+    Returns
+    -------
+    order : (n,) int64
+        Permutation that sorts the particles by cell: the pair loops run on ``a[order]``.
+    cells : tuple (coords, dims, keys, start)
+        ``coords`` (n, 3) int64: cell of each sorted particle; ``dims`` (3,): cells per axis;
+        ``keys`` (m,): the occupied cells' keys ((i dims1 + j) dims2 + k), ascending;
+        ``start`` (m + 1,): the sorted particles of the c-th occupied cell are
+        ``start[c]:start[c + 1]``.
+    """
+    lo = x.min(axis=0)
+    coords = np.floor((x - lo) / h).astype(np.int64)
+    dims = coords.max(axis=0) + 1
+    key = (coords[:, 0] * dims[1] + coords[:, 1]) * dims[2] + coords[:, 2]
+    order = np.argsort(key, kind="stable")
+    keys, first = np.unique(key[order], return_index=True)
+    start = np.append(first, key.size).astype(np.int64)
+    return order, (np.ascontiguousarray(coords[order]), dims, keys, start)
+
+
+@njit(cache=True, inline="always")
+def _cell(keys, dims, c0, c1, c2):
+    """Index of the occupied cell (c0, c1, c2) in ``keys``, or -1."""
+    if c0 < 0 or c1 < 0 or c2 < 0 or c0 >= dims[0] or c1 >= dims[1] or c2 >= dims[2]:
+        return -1
+    k = (c0 * dims[1] + c1) * dims[2] + c2
+    j = np.searchsorted(keys, k)
+    if j < keys.shape[0] and keys[j] == k:
+        return j
+    return -1
+
+
+@njit(cache=True, inline="always")
+def _dzeta_over_rho(kid, rho, z):
+    """ζ'(ρ)/ρ of the regularised kernels, given z = ζ(ρ)."""
+    if kid == GAUSSIAN:
+        return -3.0 * rho * z
+    if kid == WINCKELMANS:
+        return -7.0 * z / (rho * rho + 1.0)
+    return -z                                                  # Gaussian-erf
+
+
+@njit(cache=True, parallel=True)
+def _gradient_change(x, gamma, sigma, kid, alpha, coords, dims, keys, start, offsets,
+                     rho_cut, out_dJ):
+    """ΔJ_p = J_p(α σ) - J_p(σ) [1/s], to first order in 1 - α, from the pairs within
+    ``rho_cut`` σ_q.
+
+    With g'(ρ) = 4π ζ(ρ) ρ², the pair factors of ∇u (``kernels.pair_qh``) change with the
+    core as ∂q/∂σ = -4π ζ(ρ)/σ⁴ and ∂h/∂σ = -4π ζ'(ρ)/(ρ σ⁶), so Δq = (α - 1) σ ∂q/∂σ.
+    """
+    n = x.shape[0]
+    c = -_INV_4PI
+    four_pi_da = 4.0 * math.pi * (alpha - 1.0)
+    for i in prange(n):
+        d00 = 0.0
+        d01 = 0.0
+        d02 = 0.0
+        d10 = 0.0
+        d11 = 0.0
+        d12 = 0.0
+        d20 = 0.0
+        d21 = 0.0
+        d22 = 0.0
+        for o in range(offsets.shape[0]):
+            cell = _cell(keys, dims, coords[i, 0] + offsets[o, 0], coords[i, 1] + offsets[o, 1],
+                         coords[i, 2] + offsets[o, 2])
+            if cell < 0:
+                continue
+            for j in range(start[cell], start[cell + 1]):
+                dx = x[i, 0] - x[j, 0]
+                dy = x[i, 1] - x[j, 1]
+                dz = x[i, 2] - x[j, 2]
+                r2 = dx * dx + dy * dy + dz * dz
+                s = sigma[j]
+                if r2 == 0.0 or r2 >= (rho_cut * s) ** 2:
+                    continue
+                rho = math.sqrt(r2) / s
+                z = zeta(kid, rho)
+                s3 = s * s * s
+                dq = -four_pi_da * z / s3
+                dh = -four_pi_da * _dzeta_over_rho(kid, rho, z) / (s3 * s * s)
+                gx = gamma[j, 0]
+                gy = gamma[j, 1]
+                gz = gamma[j, 2]
+                cx = dh * (dy * gz - dz * gy)
+                cy = dh * (dz * gx - dx * gz)
+                cz = dh * (dx * gy - dy * gx)
+                d00 += cx * dx
+                d01 += cx * dy + dq * gz
+                d02 += cx * dz - dq * gy
+                d10 += cy * dx - dq * gz
+                d11 += cy * dy
+                d12 += cy * dz + dq * gx
+                d20 += cz * dx + dq * gy
+                d21 += cz * dy - dq * gx
+                d22 += cz * dz
+        out_dJ[i, 0, 0] = c * d00
+        out_dJ[i, 0, 1] = c * d01
+        out_dJ[i, 0, 2] = c * d02
+        out_dJ[i, 1, 0] = c * d10
+        out_dJ[i, 1, 1] = c * d11
+        out_dJ[i, 1, 2] = c * d12
+        out_dJ[i, 2, 0] = c * d20
+        out_dJ[i, 2, 1] = c * d21
+        out_dJ[i, 2, 2] = c * d22
+
+
+@njit(cache=True, inline="always")
+def _apply(Jd, g0, g1, g2, transposed, a):
+    """Component a of Jdᵀ g (transposed) or Jd g (classic)."""
+    if transposed:
+        return Jd[0, a] * g0 + Jd[1, a] * g1 + Jd[2, a] * g2
+    return Jd[a, 0] * g0 + Jd[a, 1] * g1 + Jd[a, 2] * g2
+
+
+@njit(cache=True, parallel=True)
+def _stretch(J, gamma, transposed, out):
+    """S_q = J_qᵀ Γ_q (transposed) or J_q Γ_q [m^3/s^2] of every particle."""
+    for i in prange(gamma.shape[0]):
+        for a in range(3):
+            out[i, a] = _apply(J[i], gamma[i, 0], gamma[i, 1], gamma[i, 2], transposed, a)
+
+
+@njit(cache=True, parallel=True)
+def _weighted_sums(x, gamma, S, sigma, kid, scale, coords, dims, keys, start, offsets,
+                   rho_cut, out_W, out_V):
+    """W_p = Σ_q ζ_{sσq}(r) Γ_q and V_p = Σ_q ζ_{sσq}(r) S_q over the pairs within
+    ``rho_cut`` σ_q (s = ``scale``), so that E_p = J_pᵀ W_p - V_p."""
+    n = x.shape[0]
+    for i in prange(n):
+        w0 = 0.0
+        w1 = 0.0
+        w2 = 0.0
+        v0 = 0.0
+        v1 = 0.0
+        v2 = 0.0
+        for o in range(offsets.shape[0]):
+            cell = _cell(keys, dims, coords[i, 0] + offsets[o, 0], coords[i, 1] + offsets[o, 1],
+                         coords[i, 2] + offsets[o, 2])
+            if cell < 0:
+                continue
+            for j in range(start[cell], start[cell + 1]):
+                dx = x[i, 0] - x[j, 0]
+                dy = x[i, 1] - x[j, 1]
+                dz = x[i, 2] - x[j, 2]
+                r2 = dx * dx + dy * dy + dz * dz
+                s = sigma[j]
+                if r2 >= (rho_cut * s) ** 2:
+                    continue
+                ss = scale * s
+                w = zeta(kid, math.sqrt(r2) / ss) / (ss * ss * ss)
+                w0 += w * gamma[j, 0]
+                w1 += w * gamma[j, 1]
+                w2 += w * gamma[j, 2]
+                v0 += w * S[j, 0]
+                v1 += w * S[j, 1]
+                v2 += w * S[j, 2]
+        out_W[i, 0] = w0
+        out_W[i, 1] = w1
+        out_W[i, 2] = w2
+        out_V[i, 0] = v0
+        out_V[i, 1] = v1
+        out_V[i, 2] = v2
+
+
+def stretching_sfs(x, gamma, sigma, J, kid, transposed, cells, scale=1.0):
+    """E_p = Σ_q ζ_{sσq}(|x_p - x_q|) (J_p - J_q)ᵀ Γ_q [1/s²] ((J_p - J_q) Γ_q classic).
+
+    Parameters
+    ----------
+    x, gamma, sigma, J : particle arrays (n, 3), (n, 3), (n,), (n, 3, 3), in cell order
+    kid : int
+        Kernel id.
+    transposed : bool
+    cells : tuple
+        The cells of ``cell_list(x, h)`` (h ≥ ``RHO_CUT`` max σ / ``CELLS_PER_CUT``).
+    scale : float
+        Filter width factor s (1: the domain filter; α: the test filter).
+    """
+    n = x.shape[0]
+    S = np.empty((n, 3))
+    _stretch(J, gamma, transposed, S)
+    W = np.empty((n, 3))
+    V = np.empty((n, 3))
+    _weighted_sums(x, gamma, S, sigma, kid, scale, *cells, _OFFSETS, RHO_CUT, W, V)
+    E = np.empty((n, 3))
+    _stretch(J, W, transposed, E)          # J_pᵀ W_p (the map is linear in its vector)
+    return E - V
+
+
+@njit(cache=True, parallel=True)
+def _dynamic_coefficient(free, gamma, sigma, dJ, E, Et, transposed, alpha, zeta0, rlxf, c_min,
+                         c_max, num, den, C):
+    """Pseudo-three-level dynamic C_p with Lagrangian averages ``num``/``den`` (in place)."""
+    n = gamma.shape[0]
+    for i in prange(n):
+        if not free[i]:
+            C[i] = 0.0
+            continue
+        g0 = gamma[i, 0]
+        g1 = gamma[i, 1]
+        g2 = gamma[i, 2]
+        ds0 = _apply(dJ[i], g0, g1, g2, transposed, 0)
+        ds1 = _apply(dJ[i], g0, g1, g2, transposed, 1)
+        ds2 = _apply(dJ[i], g0, g1, g2, transposed, 2)
+        nume = (3.0 * alpha - 2.0) * (ds0 * g0 + ds1 * g1 + ds2 * g2)
+        s3 = sigma[i] ** 3
+        deno = ((Et[i, 0] - E[i, 0]) * g0 + (Et[i, 1] - E[i, 1]) * g1
+                + (Et[i, 2] - E[i, 2]) * g2) * s3 / zeta0
+        if den[i] == 0.0:
+            den[i] = deno
+        nume = rlxf * nume + (1.0 - rlxf) * num[i]
+        deno = rlxf * deno + (1.0 - rlxf) * den[i]
+        if deno == 0.0:
+            num[i] = 0.0
+            den[i] = 0.0
+            C[i] = 0.0
+            continue
+        ratio = abs(nume / deno)
+        if ratio > c_max:
+            if abs(deno) < abs(den[i]):
+                deno = math.copysign(abs(den[i]), deno)
+            if abs(nume / deno) >= c_max:
+                nume = math.copysign(abs(deno) * c_max, nume)
+        elif ratio < c_min:
+            nume = math.copysign(abs(deno) * c_min, nume)
+        num[i] = nume
+        den[i] = deno
+        C[i] = abs(nume / deno)
+
+
+@njit(cache=True, parallel=True)
+def _clip_and_add(free, gamma, sigma, E, C, zeta0, clip, dgdt):
+    """Backscatter clipping of C, then dΓ/dt -= C σ³/ζ(0) E (free particles)."""
+    n = gamma.shape[0]
+    for i in prange(n):
+        if not free[i]:
+            continue
+        if clip and C[i] * (gamma[i, 0] * E[i, 0] + gamma[i, 1] * E[i, 1]
+                            + gamma[i, 2] * E[i, 2]) < 0.0:
+            C[i] = 0.0
+        f = C[i] * sigma[i] ** 3 / zeta0
+        dgdt[i, 0] -= f * E[i, 0]
+        dgdt[i, 1] -= f * E[i, 1]
+        dgdt[i, 2] -= f * E[i, 2]
+
+
+def zeta0(kernel_id: int) -> float:
+    """ζ(0) of a regularised kernel [1]."""
+    return float(_zeta_at(kernel_id, 0.0))
+
+
+@njit(cache=True)
+def _zeta_at(kid, rho):
+    return zeta(kid, rho)
+
+
+def add_sfs(field, settings, kernel_id: int, transposed: bool, first_stage: bool,
+            dgdt: np.ndarray) -> None:
+    """Add the SFS term of ``settings`` (``SFSSettings``) to ``dgdt`` of a field's free
+    particles, from its last evaluated ``J``; the coefficient is (re)computed when
+    ``first_stage`` and kept in the field's ``sfs_C`` column for the step's later stages.
+
+    Parameters
+    ----------
+    field : ParticleField
+    settings : SFSSettings
+    kernel_id : int
+    transposed : bool
+        Transposed stretching scheme (else classic).
+    first_stage : bool
+        Euler step or the first RK stage.
+    dgdt : (n, 3) array
+        dΓ/dt [m^3/s^2], updated in place.
+    """
+    f = field
+    if settings.model == "none" or f.n < 2:
+        return
+    order, cells = cell_list(f.x, RHO_CUT * float(np.max(f.sigma)) / CELLS_PER_CUT)
+    x = np.ascontiguousarray(f.x[order])
+    gamma = np.ascontiguousarray(f.gamma[order])
+    sigma = np.ascontiguousarray(f.sigma[order])
+    J = np.ascontiguousarray(f.J[order])
+    free = ~f.static[order]
+    E = stretching_sfs(x, gamma, sigma, J, kernel_id, transposed, cells)
+    z0 = zeta0(kernel_id)
+    C = f.view("sfs_C")[order]
+    if first_stage:
+        if settings.model == "constant":
+            C = np.where(free, settings.C, 0.0)
+        else:
+            alpha = settings.alpha
+            dJ = np.empty((f.n, 3, 3))
+            _gradient_change(x, gamma, sigma, kernel_id, alpha, *cells, _OFFSETS, RHO_CUT, dJ)
+            Et = stretching_sfs(x, gamma, sigma, J + dJ, kernel_id, transposed, cells, alpha)
+            num = f.view("sfs_num")[order]
+            den = f.view("sfs_den")[order]
+            _dynamic_coefficient(free, gamma, sigma, dJ, E, Et, transposed, alpha, z0,
+                                 settings.rlxf, settings.C_min, settings.C_max, num, den, C)
+            f.view("sfs_num")[order] = num
+            f.view("sfs_den")[order] = den
+    dg = np.zeros_like(E)
+    _clip_and_add(free, gamma, sigma, E, C, z0, settings.clip_backscatter, dg)
+    f.view("sfs_E")[order] = E
+    f.view("sfs_C")[order] = C
+    dgdt[order] += dg
