@@ -46,43 +46,57 @@ RHO_CUT = 4.0
 
 #: Cells per cut-off length: the sums scan (2k + 1)³ cells of side cut/k around each particle.
 CELLS_PER_CUT = 2
-_RANGE = range(-CELLS_PER_CUT, CELLS_PER_CUT + 1)
-_OFFSETS = np.array([(a, b, c) for a in _RANGE for b in _RANGE for c in _RANGE], dtype=np.int64)
 
 
 def cell_list(x, h):
-    """Particles binned in cubes of side ``h`` [m], in cell order.
+    """Particles binned in cubes of side ``h`` [m], in cell order, with each cell's
+    neighbourhood as contiguous ranges of the sorted particles.
 
     Returns
     -------
     order : (n,) int64
         Permutation that sorts the particles by cell: the pair loops run on ``a[order]``.
-    cells : tuple (coords, dims, keys, start)
-        ``coords`` (n, 3) int64: cell of each sorted particle; ``dims`` (3,): cells per axis;
-        ``keys`` (m,): the occupied cells' keys ((i dims1 + j) dims2 + k), ascending;
-        ``start`` (m + 1,): the sorted particles of the c-th occupied cell are
-        ``start[c]:start[c + 1]``.
+    cells : tuple (cell_of, ranges)
+        ``cell_of`` (n,): occupied-cell index of each sorted particle; ``ranges`` (m, w², 2):
+        for each occupied cell, the sorted particles of the (2k + 1)³ cells around it
+        (k = ``CELLS_PER_CUT``) as w² = (2k + 1)² half-open ranges, one per column of cells
+        along the third axis (consecutive keys, so consecutive particles).
     """
     lo = x.min(axis=0)
     coords = np.floor((x - lo) / h).astype(np.int64)
     dims = coords.max(axis=0) + 1
     key = (coords[:, 0] * dims[1] + coords[:, 1]) * dims[2] + coords[:, 2]
     order = np.argsort(key, kind="stable")
-    keys, first = np.unique(key[order], return_index=True)
+    keys, first, counts = np.unique(key[order], return_index=True, return_counts=True)
     start = np.append(first, key.size).astype(np.int64)
-    return order, (np.ascontiguousarray(coords[order]), dims, keys, start)
+    cell_of = np.repeat(np.arange(keys.size, dtype=np.int64), counts)
+    return order, (cell_of, _column_ranges(keys, start, dims.astype(np.int64), CELLS_PER_CUT))
 
 
-@njit(cache=True, inline="always")
-def _cell(keys, dims, c0, c1, c2):
-    """Index of the occupied cell (c0, c1, c2) in ``keys``, or -1."""
-    if c0 < 0 or c1 < 0 or c2 < 0 or c0 >= dims[0] or c1 >= dims[1] or c2 >= dims[2]:
-        return -1
-    k = (c0 * dims[1] + c1) * dims[2] + c2
-    j = np.searchsorted(keys, k)
-    if j < keys.shape[0] and keys[j] == k:
-        return j
-    return -1
+@njit(cache=True, parallel=True)
+def _column_ranges(keys, start, dims, k):
+    """Neighbour ranges of every occupied cell (see ``cell_list``)."""
+    m = keys.shape[0]
+    w = 2 * k + 1
+    out = np.zeros((m, w * w, 2), dtype=np.int64)
+    for c in prange(m):
+        key = keys[c]
+        c2 = key % dims[2]
+        c1 = (key // dims[2]) % dims[1]
+        c0 = key // (dims[1] * dims[2])
+        lo2 = max(c2 - k, 0)
+        hi2 = min(c2 + k, dims[2] - 1)
+        o = 0
+        for a in range(-k, k + 1):
+            for b in range(-k, k + 1):
+                a0 = c0 + a
+                b1 = c1 + b
+                if 0 <= a0 < dims[0] and 0 <= b1 < dims[1]:
+                    base = (a0 * dims[1] + b1) * dims[2]
+                    out[c, o, 0] = start[np.searchsorted(keys, base + lo2)]
+                    out[c, o, 1] = start[np.searchsorted(keys, base + hi2, side="right")]
+                o += 1
+    return out
 
 
 @njit(cache=True, inline="always")
@@ -96,8 +110,7 @@ def _dzeta_over_rho(kid, rho, z):
 
 
 @njit(cache=True, parallel=True)
-def _gradient_change(x, gamma, sigma, kid, alpha, coords, dims, keys, start, offsets,
-                     rho_cut, out_dJ):
+def _gradient_change(x, gamma, sigma, kid, alpha, cell_of, ranges, rho_cut, out_dJ):
     """ΔJ_p = J_p(α σ) - J_p(σ) [1/s], to first order in 1 - α, from the pairs within
     ``rho_cut`` σ_q.
 
@@ -117,12 +130,9 @@ def _gradient_change(x, gamma, sigma, kid, alpha, coords, dims, keys, start, off
         d20 = 0.0
         d21 = 0.0
         d22 = 0.0
-        for o in range(offsets.shape[0]):
-            cell = _cell(keys, dims, coords[i, 0] + offsets[o, 0], coords[i, 1] + offsets[o, 1],
-                         coords[i, 2] + offsets[o, 2])
-            if cell < 0:
-                continue
-            for j in range(start[cell], start[cell + 1]):
+        rng = ranges[cell_of[i]]
+        for o in range(rng.shape[0]):
+            for j in range(rng[o, 0], rng[o, 1]):
                 dx = x[i, 0] - x[j, 0]
                 dy = x[i, 1] - x[j, 1]
                 dz = x[i, 2] - x[j, 2]
@@ -178,11 +188,14 @@ def _stretch(J, gamma, transposed, out):
 
 
 @njit(cache=True, parallel=True)
-def _weighted_sums(x, gamma, S, sigma, kid, scale, coords, dims, keys, start, offsets,
-                   rho_cut, out_W, out_V):
-    """W_p = Σ_q ζ_{sσq}(r) Γ_q and V_p = Σ_q ζ_{sσq}(r) S_q over the pairs within
-    ``rho_cut`` σ_q (s = ``scale``), so that E_p = J_pᵀ W_p - V_p."""
+def _weighted_sums(x, gamma, S, St, sigma, kid, alpha, with_test, cell_of, ranges, rho_cut,
+                   out_W, out_V, out_Wt, out_Vt):
+    """W_p = Σ_q ζ_σq(r) Γ_q and V_p = Σ_q ζ_σq(r) S_q over the pairs within ``rho_cut`` σ_q,
+    so that E_p = J_pᵀ W_p - V_p; with ``with_test`` also the test filter's
+    W^α_p = Σ_q ζ_ασq(r) Γ_q and V^α_p = Σ_q ζ_ασq(r) S^α_q in the same pass."""
     n = x.shape[0]
+    inv_a = 1.0 / alpha
+    inv_a3 = inv_a * inv_a * inv_a
     for i in prange(n):
         w0 = 0.0
         w1 = 0.0
@@ -190,12 +203,15 @@ def _weighted_sums(x, gamma, S, sigma, kid, scale, coords, dims, keys, start, of
         v0 = 0.0
         v1 = 0.0
         v2 = 0.0
-        for o in range(offsets.shape[0]):
-            cell = _cell(keys, dims, coords[i, 0] + offsets[o, 0], coords[i, 1] + offsets[o, 1],
-                         coords[i, 2] + offsets[o, 2])
-            if cell < 0:
-                continue
-            for j in range(start[cell], start[cell + 1]):
+        t0 = 0.0
+        t1 = 0.0
+        t2 = 0.0
+        u0 = 0.0
+        u1 = 0.0
+        u2 = 0.0
+        rng = ranges[cell_of[i]]
+        for o in range(rng.shape[0]):
+            for j in range(rng[o, 0], rng[o, 1]):
                 dx = x[i, 0] - x[j, 0]
                 dy = x[i, 1] - x[j, 1]
                 dz = x[i, 2] - x[j, 2]
@@ -203,24 +219,41 @@ def _weighted_sums(x, gamma, S, sigma, kid, scale, coords, dims, keys, start, of
                 s = sigma[j]
                 if r2 >= (rho_cut * s) ** 2:
                     continue
-                ss = scale * s
-                w = zeta(kid, math.sqrt(r2) / ss) / (ss * ss * ss)
+                rho = math.sqrt(r2) / s
+                inv_s3 = 1.0 / (s * s * s)
+                w = zeta(kid, rho) * inv_s3
                 w0 += w * gamma[j, 0]
                 w1 += w * gamma[j, 1]
                 w2 += w * gamma[j, 2]
                 v0 += w * S[j, 0]
                 v1 += w * S[j, 1]
                 v2 += w * S[j, 2]
+                if with_test:
+                    wt = zeta(kid, rho * inv_a) * inv_s3 * inv_a3
+                    t0 += wt * gamma[j, 0]
+                    t1 += wt * gamma[j, 1]
+                    t2 += wt * gamma[j, 2]
+                    u0 += wt * St[j, 0]
+                    u1 += wt * St[j, 1]
+                    u2 += wt * St[j, 2]
         out_W[i, 0] = w0
         out_W[i, 1] = w1
         out_W[i, 2] = w2
         out_V[i, 0] = v0
         out_V[i, 1] = v1
         out_V[i, 2] = v2
+        if with_test:
+            out_Wt[i, 0] = t0
+            out_Wt[i, 1] = t1
+            out_Wt[i, 2] = t2
+            out_Vt[i, 0] = u0
+            out_Vt[i, 1] = u1
+            out_Vt[i, 2] = u2
 
 
-def stretching_sfs(x, gamma, sigma, J, kid, transposed, cells, scale=1.0):
-    """E_p = Σ_q ζ_{sσq}(|x_p - x_q|) (J_p - J_q)ᵀ Γ_q [1/s²] ((J_p - J_q) Γ_q classic).
+def stretching_sfs(x, gamma, sigma, J, kid, transposed, cells, alpha=None, dJ=None):
+    """E_p = Σ_q ζ_σq(|x_p - x_q|) (J_p - J_q)ᵀ Γ_q [1/s²] ((J_p - J_q) Γ_q classic), and
+    with a test filter (``alpha``, ``dJ``) also E^α_p, with ζ_ασq and J + ΔJ.
 
     Parameters
     ----------
@@ -230,18 +263,41 @@ def stretching_sfs(x, gamma, sigma, J, kid, transposed, cells, scale=1.0):
     transposed : bool
     cells : tuple
         The cells of ``cell_list(x, h)`` (h ≥ ``RHO_CUT`` max σ / ``CELLS_PER_CUT``).
-    scale : float
-        Filter width factor s (1: the domain filter; α: the test filter).
+    alpha : float, optional
+        Test-filter width ratio α.
+    dJ : (n, 3, 3) array, optional
+        ΔJ = J(α σ) - J(σ) of ``_gradient_change``.
+
+    Returns
+    -------
+    E : (n, 3) array
+    Et : (n, 3) array or None
+        E^α (with ``alpha``).
     """
     n = x.shape[0]
+    with_test = alpha is not None
     S = np.empty((n, 3))
     _stretch(J, gamma, transposed, S)
     W = np.empty((n, 3))
     V = np.empty((n, 3))
-    _weighted_sums(x, gamma, S, sigma, kid, scale, *cells, _OFFSETS, RHO_CUT, W, V)
+    if with_test:
+        Jt = J + dJ
+        St = np.empty((n, 3))
+        _stretch(Jt, gamma, transposed, St)
+        Wt = np.empty((n, 3))
+        Vt = np.empty((n, 3))
+    else:
+        St = Wt = Vt = np.empty((1, 3))
+    _weighted_sums(x, gamma, S, St, sigma, kid, 1.0 if alpha is None else alpha, with_test,
+                   *cells, RHO_CUT, W, V, Wt, Vt)
     E = np.empty((n, 3))
     _stretch(J, W, transposed, E)          # J_pᵀ W_p (the map is linear in its vector)
-    return E - V
+    E -= V
+    if not with_test:
+        return E, None
+    Et = np.empty((n, 3))
+    _stretch(Jt, Wt, transposed, Et)
+    return E, Et - Vt
 
 
 @njit(cache=True, parallel=True)
@@ -338,23 +394,23 @@ def add_sfs(field, settings, kernel_id: int, transposed: bool, first_stage: bool
     sigma = np.ascontiguousarray(f.sigma[order])
     J = np.ascontiguousarray(f.J[order])
     free = ~f.static[order]
-    E = stretching_sfs(x, gamma, sigma, J, kernel_id, transposed, cells)
     z0 = zeta0(kernel_id)
     C = f.view("sfs_C")[order]
-    if first_stage:
-        if settings.model == "constant":
+    if not (first_stage and settings.model == "dynamic"):
+        E, _ = stretching_sfs(x, gamma, sigma, J, kernel_id, transposed, cells)
+        if first_stage:
             C = np.where(free, settings.C, 0.0)
-        else:
-            alpha = settings.alpha
-            dJ = np.empty((f.n, 3, 3))
-            _gradient_change(x, gamma, sigma, kernel_id, alpha, *cells, _OFFSETS, RHO_CUT, dJ)
-            Et = stretching_sfs(x, gamma, sigma, J + dJ, kernel_id, transposed, cells, alpha)
-            num = f.view("sfs_num")[order]
-            den = f.view("sfs_den")[order]
-            _dynamic_coefficient(free, gamma, sigma, dJ, E, Et, transposed, alpha, z0,
-                                 settings.rlxf, settings.C_min, settings.C_max, num, den, C)
-            f.view("sfs_num")[order] = num
-            f.view("sfs_den")[order] = den
+    else:
+        alpha = settings.alpha
+        dJ = np.empty((f.n, 3, 3))
+        _gradient_change(x, gamma, sigma, kernel_id, alpha, *cells, RHO_CUT, dJ)
+        E, Et = stretching_sfs(x, gamma, sigma, J, kernel_id, transposed, cells, alpha, dJ)
+        num = f.view("sfs_num")[order]
+        den = f.view("sfs_den")[order]
+        _dynamic_coefficient(free, gamma, sigma, dJ, E, Et, transposed, alpha, z0,
+                             settings.rlxf, settings.C_min, settings.C_max, num, den, C)
+        f.view("sfs_num")[order] = num
+        f.view("sfs_den")[order] = den
     dg = np.zeros_like(E)
     _clip_and_add(free, gamma, sigma, E, C, z0, settings.clip_backscatter, dg)
     f.view("sfs_E")[order] = E

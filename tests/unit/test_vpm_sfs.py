@@ -40,7 +40,7 @@ def test_test_filter_gradient_change_matches_two_direct_evaluations(alpha):
     order, cells = sfs.cell_list(f.x, sfs.RHO_CUT * f.sigma.max() / sfs.CELLS_PER_CUT)
     dJ = np.zeros_like(ref)
     sfs._gradient_change(f.x[order], f.gamma[order], f.sigma[order], ERF, alpha, *cells,
-                         sfs._OFFSETS, sfs.RHO_CUT, dJ)
+                         sfs.RHO_CUT, dJ)
     # measured: 0.56 % at α = 0.999 (the cut), 1.36 % at 0.99
     assert np.abs(dJ - ref[order]).max() <= (0.007 + (1.0 - alpha)) * np.abs(ref).max()
 
