@@ -1,6 +1,6 @@
 """Cost of one engine step against the particle count (issue 20): the swept wing, unbounded wake.
 
-The packaged swept wing (``configs/swept_wing.yaml``: 100 spanwise elements, RK3, FMM 1e-4,
+The packaged swept wing (``configs/swept_wing.yaml``: 100 spanwise elements, RK3 here, FMM 1e-4,
 Pedrizzetti relaxation, no ``wake.max_length``) flies on at constant velocity; its wake grows
 by ~201 particles per step with ``wake.p_per_step`` 1. Whenever the field first holds at least
 a target count, ``--samples`` engine steps are timed, each the §5 step of docs/design.md
@@ -106,7 +106,10 @@ def main(argv: list[str] | None = None) -> None:
     a = ap.parse_args(argv)
     targets = ([int(t) for t in a.targets.split(",")] if a.targets else
                [t for t in DEFAULT_TARGETS if t <= a.max_particles])
-    sets = ["engine.wake.max_length=null", f"engine.wake.p_per_step={a.p_per_step}", *a.set]
+    # RK3 steps (the figure is per RK3 step; the packaged wing ships Euler since the scheme
+    # table of docs/theory_fast.md "Scheme choices")
+    sets = ["engine.wake.max_length=null", f"engine.wake.p_per_step={a.p_per_step}",
+            "engine.vpm.integrator=rk3", *a.set]
     coupling, state0, rho, dt = build(sets)
     field = coupling.solver.field
     spent = {"wall": 0.0, "cpu": 0.0}

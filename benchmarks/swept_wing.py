@@ -5,7 +5,8 @@ Cases
 - ``default``: ``configs/swept_wing.yaml`` as shipped (``vortexhub run swept_wing``).
 - ``matched``: the case used to compare unsteady solvers: 40 spanwise elements, 150 steps of
   one chordwise-panel length each (a quarter chord, dt = 2.5 ms at 49.7 m/s), impulsive
-  start, the whole wake kept (7.5 m, 3 spans), with the scenario's numerics (RK3, FMM 1e-4,
+  start, the whole wake kept (7.5 m, 3 spans), with the scenario's numerics (Euler steps since
+  the scheme table of docs/theory_fast.md, RK3 before; FMM 1e-4,
   relaxation every step). A free-wake unsteady vortex-lattice code in Python (O(N²) free wake
   on one thread) needs about 160 s on this machine for it.
 - ``matched_fast``: the same with the numerics chosen for speed at the same lift (see
@@ -37,7 +38,7 @@ CASES = {
 }
 # the matched case with numerics chosen for speed at unchanged lift: forward Euler, FMM at
 # relative accuracy 1e-2 (order 3), relaxation every second step. Measured on the shared
-# machine: CL 0.2383 against 0.2383 with the scenario's RK3 / 1e-4 / every step (and 0.2357
+# machine: CL 0.2383 against 0.2383 with the scenario's then RK3 / 1e-4 / every step (and 0.2357
 # without relaxation, which is therefore kept).
 CASES["matched_fast"] = CASES["matched"] + ["engine.vpm.integrator=euler",
                                             "engine.vpm.evaluator.accuracy=1e-2",

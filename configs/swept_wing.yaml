@@ -1,6 +1,6 @@
 # Weber & Brebner 45-degree swept wing, AR 5, alpha = 4.2 deg, V = 49.7 m/s, rho = 0.93 kg/m^3,
 # the wing flying through still air: vortex lattice (100 spanwise, 4 chordwise) in a VPM wake
-# (rVPM, transposed stretching, Pedrizzetti relaxation, RK3), 40 steps of a quarter chord,
+# (rVPM, transposed stretching, Pedrizzetti relaxation, Euler steps), 40 steps of a quarter chord,
 # so the wake is 2 spans long at the end.
 # Reference (Weber & Brebner 1958, Table 4B): CL = 0.238, CD = 0.005 (pressure drag, no
 # friction); FLOWUnsteady (rVPM + VLM): CL 0.235, CD 0.0050.
@@ -25,7 +25,11 @@ engine:
   lattice: {drag: sweep, induced_drag: trefftz}
   particles_every: 10           # [ticks] aero/particles: the MCAP logs each field
   vpm:
-    integrator: rk3
+    # Euler: of the integrator / relaxation / evaluator variants measured at this step
+    # (benchmarks/vpm_scheme_choices.py, docs/theory_fast.md "Scheme choices") the cheapest
+    # with CL within 0.1 % of the reference (RK3, direct sum): CL 0.23650 as with RK3, at 0.6
+    # of its CPU time; relaxing every 2nd step instead costs 0.33 % of CL
+    integrator: euler
     relaxation: pedrizzetti
     # auto: FMM above the measured crossover; precision auto = float32 FMM near field here
     evaluator: {mode: auto, accuracy: 1.0e-4, precision: auto}

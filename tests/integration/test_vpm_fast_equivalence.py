@@ -97,8 +97,10 @@ def test_ring_direct_and_fast_agree_long(calls):
 
 
 def wing_figures(mode, steps, accuracy, out):
-    """Final CL, CD and particle count of a short configs/swept_wing.yaml run."""
+    """Final CL, CD and particle count of a short configs/swept_wing.yaml run, with RK3 steps
+    (three evaluations and the relaxation's per step, which the call counts below expect)."""
     res = run("swept_wing", [f"run.steps={steps}", "plugins.log.enabled=false",
+                             "engine.vpm.integrator=rk3",
                              f"engine.vpm.evaluator.mode={mode}",
                              f"engine.vpm.evaluator.accuracy={accuracy}"], out=out)
     assert res.summary["status"] == "OK"
