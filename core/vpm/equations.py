@@ -30,6 +30,14 @@ STRETCH_TRANSPOSED = 1
 STRETCH_CLASSIC = 2
 
 
+@njit(cache=True, inline="always")
+def stretch_component(Jm, g0, g1, g2, transposed, a):
+    """Component a of Jmᵀ g (transposed: (g·∇)ᵀu) or Jm g (classic: (g·∇)u), Jm = ∇u (3, 3)."""
+    if transposed:
+        return Jm[0, a] * g0 + Jm[1, a] * g1 + Jm[2, a] * g2
+    return Jm[a, 0] * g0 + Jm[a, 1] * g1 + Jm[a, 2] * g2
+
+
 @njit(cache=True, parallel=True)
 def rates(static, gamma, sigma, J, stretching, reformulated, nu_spread, dgdt, dsdt):
     """dΓ/dt [m^3/s^2] and dσ/dt [m/s] of every particle (zero for static ones).
@@ -61,14 +69,11 @@ def rates(static, gamma, sigma, J, stretching, reformulated, nu_spread, dgdt, ds
         g0 = gamma[i, 0]
         g1 = gamma[i, 1]
         g2 = gamma[i, 2]
-        if stretching == STRETCH_TRANSPOSED:
-            s0 = J[i, 0, 0] * g0 + J[i, 1, 0] * g1 + J[i, 2, 0] * g2
-            s1 = J[i, 0, 1] * g0 + J[i, 1, 1] * g1 + J[i, 2, 1] * g2
-            s2 = J[i, 0, 2] * g0 + J[i, 1, 2] * g1 + J[i, 2, 2] * g2
-        elif stretching == STRETCH_CLASSIC:
-            s0 = J[i, 0, 0] * g0 + J[i, 0, 1] * g1 + J[i, 0, 2] * g2
-            s1 = J[i, 1, 0] * g0 + J[i, 1, 1] * g1 + J[i, 1, 2] * g2
-            s2 = J[i, 2, 0] * g0 + J[i, 2, 1] * g1 + J[i, 2, 2] * g2
+        if stretching == STRETCH_TRANSPOSED or stretching == STRETCH_CLASSIC:
+            transposed = stretching == STRETCH_TRANSPOSED
+            s0 = stretch_component(J[i], g0, g1, g2, transposed, 0)
+            s1 = stretch_component(J[i], g0, g1, g2, transposed, 1)
+            s2 = stretch_component(J[i], g0, g1, g2, transposed, 2)
         else:
             s0 = 0.0
             s1 = 0.0

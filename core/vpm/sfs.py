@@ -38,6 +38,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from vortexhub.core.vpm.equations import stretch_component
 from vortexhub.core.vpm.kernels import _INV_4PI, GAUSSIAN, WINCKELMANS, zeta
 
 #: Cut-off of the near-field sums [core sizes of the source]; ζ and the regularisation of
@@ -171,20 +172,13 @@ def _gradient_change(x, gamma, sigma, kid, alpha, cell_of, ranges, rho_cut, out_
         out_dJ[i, 2, 2] = c * d22
 
 
-@njit(cache=True, inline="always")
-def _apply(Jd, g0, g1, g2, transposed, a):
-    """Component a of Jdᵀ g (transposed) or Jd g (classic)."""
-    if transposed:
-        return Jd[0, a] * g0 + Jd[1, a] * g1 + Jd[2, a] * g2
-    return Jd[a, 0] * g0 + Jd[a, 1] * g1 + Jd[a, 2] * g2
-
-
 @njit(cache=True, parallel=True)
 def _stretch(J, gamma, transposed, out):
     """S_q = J_qᵀ Γ_q (transposed) or J_q Γ_q [m^3/s^2] of every particle."""
     for i in prange(gamma.shape[0]):
         for a in range(3):
-            out[i, a] = _apply(J[i], gamma[i, 0], gamma[i, 1], gamma[i, 2], transposed, a)
+            out[i, a] = stretch_component(J[i], gamma[i, 0], gamma[i, 1], gamma[i, 2],
+                                          transposed, a)
 
 
 @njit(cache=True, parallel=True)
@@ -312,9 +306,9 @@ def _dynamic_coefficient(free, gamma, sigma, dJ, E, Et, transposed, alpha, zeta0
         g0 = gamma[i, 0]
         g1 = gamma[i, 1]
         g2 = gamma[i, 2]
-        ds0 = _apply(dJ[i], g0, g1, g2, transposed, 0)
-        ds1 = _apply(dJ[i], g0, g1, g2, transposed, 1)
-        ds2 = _apply(dJ[i], g0, g1, g2, transposed, 2)
+        ds0 = stretch_component(dJ[i], g0, g1, g2, transposed, 0)
+        ds1 = stretch_component(dJ[i], g0, g1, g2, transposed, 1)
+        ds2 = stretch_component(dJ[i], g0, g1, g2, transposed, 2)
         nume = (3.0 * alpha - 2.0) * (ds0 * g0 + ds1 * g1 + ds2 * g2)
         s3 = sigma[i] ** 3
         deno = ((Et[i, 0] - E[i, 0]) * g0 + (Et[i, 1] - E[i, 1]) * g1
