@@ -129,13 +129,18 @@ def maneuver_curves(scenario, n: int = 801):
                     f"{prefix}v_{axis}" + (" (d/dt position_N)" if key == "position_N" else ""),
                     _scaled(f, t, 1.0, derivative=key == "position_N"),
                     rows(col, 1.0) if key == "velocity_N" else None))
+        def label(key: str, cfg=cfg, prefix=prefix) -> str:
+            renamed = cfg.publish_as.get(key)
+            return f"{prefix}{key}" + (f" -> {renamed}" if renamed else "")
+
         for k in ("roll", "pitch", "yaw"):
-            panels["attitude"].curves.append(Curve(f"{prefix}{k}",
-                                                   _scaled(getattr(fn, k), t, _DEG),
+            if not cfg.state and k not in cfg.publish_as:
+                continue  # free flight: the FDM's attitude, not a schedule
+            panels["attitude"].curves.append(Curve(label(k), _scaled(getattr(fn, k), t, _DEG),
                                                    rows(k, _DEG)))
         for group, scale in (("tilt", _DEG), ("rpm", 1.0), ("collective", _DEG)):
             for name, f in getattr(fn, group).items():
-                panels[group].curves.append(Curve(f"{prefix}{group}.{name}",
+                panels[group].curves.append(Curve(label(f"{group}.{name}"),
                                                   _scaled(f, t, scale),
                                                   rows(f"{group}.{name}", scale)))
                 if group in published:

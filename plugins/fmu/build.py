@@ -76,6 +76,9 @@ SHIPPED: dict[str, ShippedModel] = {
                                "and torques [N.m] to four rpm commands (PX4 numbering)"),
     "motor_lag": ShippedModel("motor_lag.c", "motor_lag", "first-order lag on four rotor "
                               "speeds [rpm], exact over the step"),
+    "tiltwing_hold": ShippedModel("tiltwing_hold.c", "tiltwing_hold", "tandem tilt-wing "
+                                  "altitude and pitch hold: feed-forward rpm and tilt [rpm, rad] "
+                                  "plus PID corrections allocated to rotors and wings"),
 }
 
 

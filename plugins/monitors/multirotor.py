@@ -26,7 +26,14 @@ Figures (``summary()``):
   ``sign · position_N[axis]``: sign −1 turns the NED down axis into altitude);
 - every trim window ``trim: [{t0, t1}, ...]`` (steady flight): ``trim<k>_speed_mps`` (ground
   speed, = airspeed in still air), ``trim<k>_pitch_deg``, ``trim<k>_power_W`` (sum over the
-  rotors) and ``trim<k>_altitude_change_m`` (the altitude change over the window).
+  rotors) and ``trim<k>_altitude_change_m`` (the altitude change over the window);
+- a transition window ``transition: {t0, t1, pitch_setpoint}`` (a tilt-wing going from hover to
+  cruise under an altitude and pitch hold): ``transition_altitude_loss_m`` the largest drop
+  below the altitude at t0 (0 if it never sinks), ``transition_altitude_gain_m`` the largest
+  rise above it, ``transition_pitch_min_deg`` / ``max_deg``,
+  ``transition_peak_pitch_excursion_deg`` the largest |pitch − set point| (the scalar
+  ``pitch_setpoint`` signal [rad]; without one, |pitch − pitch at t0|) and
+  ``transition_end_speed_mps`` the speed at t1 (norm of ``vehicle/v_N``).
 
 Files at finalize, with a run folder: ``multirotor_history.csv`` and PNG plots in ``plots/``
 (``multirotor_position.png``: the watched axes with their set points; ``multirotor_rpm.png``:
@@ -106,6 +113,13 @@ class StepWatch(StrictModel):
         return self
 
 
+class TransitionWatch(Window):
+    """A transition window ``[t0, t1]`` [s] and the pitch set point it is held to."""
+
+    pitch_setpoint: str | None = Field(None, min_length=1, description="scalar pitch set "
+                                       "point signal [rad]")
+
+
 class MultirotorMonitorConfig(StrictModel):
     """Settings of the multirotor monitor (module docstring).
 
@@ -122,6 +136,7 @@ class MultirotorMonitorConfig(StrictModel):
     hover : Window, optional
     steps : dict of str to StepWatch
     trim : list of Window
+    transition : TransitionWatch, optional
     plots, csv : bool
     """
 
@@ -132,6 +147,7 @@ class MultirotorMonitorConfig(StrictModel):
     hover: Window | None = None
     steps: dict[str, StepWatch] = Field(default_factory=dict)
     trim: list[Window] = Field(default_factory=list)
+    transition: TransitionWatch | None = None
     plots: bool = True
     csv: bool = True
 
@@ -148,6 +164,8 @@ class MultirotorMonitor(Observer):
                    for r in c.rotors for q, unit in ROTOR_QUANTITIES.items()]
         inputs += [Signal(name, "m", (), start=0.0)
                    for name in dict.fromkeys(s.setpoint for s in c.steps.values())]
+        if c.transition is not None and c.transition.pitch_setpoint is not None:
+            inputs.append(Signal(c.transition.pitch_setpoint, "rad", (), start=0.0))
         requires = [] if c.mass is not None else [MASS]
         return PluginSpec(inputs=list({s.name: s for s in inputs}.values()), role=Role.OBSERVER,
                           requires=requires, doc=self.doc_line())
@@ -172,8 +190,11 @@ class MultirotorMonitor(Observer):
     def spec_names(self) -> list[str]:
         """Every watched signal name."""
         c = self.config
-        return (list(STATE) + [f"aero/{r}/{q}" for r in c.rotors for q in ROTOR_QUANTITIES]
-                + list(dict.fromkeys(s.setpoint for s in c.steps.values())))
+        pitch_sp = ([c.transition.pitch_setpoint] if c.transition is not None
+                    and c.transition.pitch_setpoint is not None else [])
+        return list(dict.fromkeys(
+            list(STATE) + [f"aero/{r}/{q}" for r in c.rotors for q in ROTOR_QUANTITIES]
+            + [s.setpoint for s in c.steps.values()] + pitch_sp))
 
     # ----------------------------------------------------------------------------- results
 
@@ -239,7 +260,25 @@ class MultirotorMonitor(Observer):
             out[f"trim{k}_power_W"] = float(np.mean(power))
             alt = -pos[m, 2]
             out[f"trim{k}_altitude_change_m"] = float(alt[-1] - alt[0])
+        if c.transition is not None:
+            out.update(self._transition(c.transition, pos, euler, vel))
         return out
+
+    def _transition(self, w: TransitionWatch, pos, euler, vel) -> dict[str, float]:
+        """Altitude loss/gain, pitch extremes and excursion, end speed over ``w``."""
+        m = self._mask(w.t0, w.t1)
+        if not m.any():
+            return {}
+        alt, pitch = -pos[m, 2], euler[m, 1]
+        ref = (self.series(w.pitch_setpoint)[m] if w.pitch_setpoint is not None
+               else np.full_like(pitch, pitch[0]))
+        return {"transition_altitude_loss_m": float(max(alt[0] - alt.min(), 0.0)),
+                "transition_altitude_gain_m": float(max(alt.max() - alt[0], 0.0)),
+                "transition_pitch_min_deg": float(np.degrees(pitch.min())),
+                "transition_pitch_max_deg": float(np.degrees(pitch.max())),
+                "transition_peak_pitch_excursion_deg": float(np.degrees(
+                    np.max(np.abs(pitch - ref)))),
+                "transition_end_speed_mps": float(np.linalg.norm(vel[m][-1]))}
 
     # ------------------------------------------------------------------------------- files
 
@@ -286,6 +325,8 @@ class MultirotorMonitor(Observer):
                 ax.legend(loc="best", fontsize=8)
             axes[-1].set_xlabel("t [s]")
             fig.savefig(folder / "multirotor_position.png", dpi=110)
+        if c.transition is not None:
+            self._plot_transition(folder / "multirotor_transition.png", t, pos)
         fig = new_figure((7.0, 6.0))
         ax_rpm, ax_t = fig.subplots(2, 1, sharex=True)
         for r in c.rotors:
@@ -309,3 +350,22 @@ class MultirotorMonitor(Observer):
             ax_w.set_ylabel("rotor power [W]")
             ax_w.set_xlabel("forward speed [m/s]")
             fig.savefig(folder / "multirotor_trim.png", dpi=110)
+
+    def _plot_transition(self, path: Path, t: np.ndarray, pos: np.ndarray) -> None:
+        """Altitude, pitch (with its set point) and speed over the run, the window shaded."""
+        w = self.config.transition
+        fig = new_figure((7.0, 7.0))
+        ax_h, ax_p, ax_v = fig.subplots(3, 1, sharex=True)
+        ax_h.plot(t, -pos[:, 2])
+        ax_h.set_ylabel("altitude change [m]")
+        ax_p.plot(t, np.degrees(self.series("vehicle/euler")[:, 1]), label="pitch")
+        if w.pitch_setpoint is not None:
+            ax_p.plot(t, np.degrees(self.series(w.pitch_setpoint)), "--", label="set point")
+        ax_p.set_ylabel("pitch [deg]")
+        ax_p.legend(loc="best", fontsize=8)
+        ax_v.plot(t, np.linalg.norm(self.series("vehicle/v_N"), axis=1))
+        ax_v.set_ylabel("speed [m/s]")
+        ax_v.set_xlabel("t [s]")
+        for ax in (ax_h, ax_p, ax_v):
+            ax.axvspan(w.t0, w.t1, color="0.9", zorder=0)
+        fig.savefig(path, dpi=110)

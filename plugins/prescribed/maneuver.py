@@ -19,6 +19,8 @@ functions given in the scenario::
           schedule: {columns: [t, ...], rows: [[...], ...], interpolation: smooth}
           signals:                              # any other prescribed scalar
             ctrl/rpm_front: {function: 5400, unit: 1/min}
+          state: true                           # publish the vehicle state (false: an FDM does)
+          publish_as: {rpm.front: ctrl/rpm_ff/front}   # a function under another signal name
 
 Each entry is a time function of :mod:`vortexhub.core.kinematics.timefunc` (a number, an
 expression string, or a ``{type: ...}`` block). ``schedule`` gives any of them as the columns of
@@ -50,6 +52,16 @@ the B origin). The published state is that of the reference point:
 ``position_N = pivot_N - C_NB @ pivot_B`` and ``v_N = v_pivot_N - C_NB @ (omega_B x pivot_B)``,
 both exact.
 
+Schedules for free flight (``state: false``): the plugin publishes no vehicle state (position,
+attitude, velocity, rates: a flight dynamics model such as JSBSim owns them) and no translation
+keys or columns are allowed; the attitude functions ``roll``/``pitch``/``yaw`` are published only
+where ``publish_as`` names a signal for them (e.g. ``pitch: ctrl/pitch_sp``, a set point).
+``publish_as`` maps a function key (``tilt.<system>``, ``rpm.<system>``,
+``collective.<system>``, ``roll``, ``pitch``, ``yaw``; a schedule column name) to the scalar
+signal that carries it instead of its own target, so that a controller can take a schedule as
+its feed-forward and publish the command itself (``rpm.main: ctrl/rpm_ff/main``, the controller
+then writes ``vehicle/rpm/main``). The unit is the target's.
+
 No inputs, so no output is feedthrough; outputs at ``t_k`` are the functions at ``t_k``.
 """
 
@@ -77,6 +89,8 @@ _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_\-]*$")
 _SIGNAL = re.compile(r"^[A-Za-z_][\w\-]*(/[A-Za-z_][\w\-]*)+$")
 _RESERVED = ("vehicle/position_N", "vehicle/q_NB", "vehicle/euler", "vehicle/v_N",
              "vehicle/omega_B")
+_ANGLES = ("roll", "pitch", "yaw")
+_GROUP_UNITS = {"tilt": "rad", "rpm": "rpm", "collective": "rad"}
 
 Vector3 = tuple[TimeFunction, TimeFunction, TimeFunction]
 
@@ -135,6 +149,11 @@ class PrescribedConfig(StrictModel):
     collective: dict[str, TimeFunction] = Field(default_factory=dict)
     schedule: ScheduleConfig | None = None
     signals: dict[str, PrescribedSignal] = Field(default_factory=dict)
+    state: bool = Field(True, description="publish the vehicle state; false where a flight "
+                        "dynamics model owns it (free flight: only the schedules)")
+    publish_as: dict[str, str] = Field(default_factory=dict, description="function key "
+                                       "(tilt.<system>, rpm.<system>, collective.<system>, "
+                                       "roll, pitch, yaw) -> the signal that carries it instead")
     _functions: ManeuverFunctions | None = PrivateAttr(None)
 
     @model_validator(mode="after")
@@ -187,6 +206,51 @@ class PrescribedConfig(StrictModel):
         self._functions = fn
         return self
 
+    @model_validator(mode="after")
+    def _published_names(self):
+        """``publish_as`` names known functions under free signal names; ``state: false``
+        has no translation and publishes an angle only under its ``publish_as`` name."""
+        fn = self._functions
+        keys = {f"{g}.{n}" for g in ("tilt", "rpm", "collective") for n in getattr(fn, g)}
+        keys.update(_ANGLES)
+        for key, name in self.publish_as.items():
+            if key not in keys:
+                raise ValueError(f"publish_as.{key}: not a function of this plugin (expected one "
+                                 "of " + ", ".join(sorted(keys)) + ")")
+            if not _SIGNAL.match(name):
+                raise ValueError(f"publish_as.{key}: signal name {name!r}: expected "
+                                 "'group/quantity'")
+            if name in _RESERVED or name in self.signals:
+                raise ValueError(f"publish_as.{key}: {name!r} is published otherwise")
+        names = list(self.publish_as.values())
+        if len(set(names)) != len(names):
+            raise ValueError("publish_as: two functions under one signal name")
+        if not self.state:
+            if (fn.velocity_N is not None or fn.position_N is not None
+                    or self.position_N0 is not None):
+                raise ValueError("state: false publishes no vehicle state (a flight dynamics "
+                                 "model owns it): velocity_N/position_N/position_N0 (keys or "
+                                 "schedule columns) have no target")
+            for angle in _ANGLES:
+                given = angle in self.model_fields_set or angle in fn.scheduled
+                if given and angle not in self.publish_as:
+                    raise ValueError(f"state: false publishes no attitude: {angle!r} needs a "
+                                     f"signal in publish_as (e.g. {angle}: ctrl/{angle}_sp)")
+        else:
+            for angle in _ANGLES:
+                if angle in self.publish_as:
+                    raise ValueError(f"publish_as.{angle}: the attitude is part of the vehicle "
+                                     "state; only with state: false")
+        return self
+
+    def signal_name(self, key: str) -> str:
+        """The signal that carries function ``key`` (``rpm.main`` -> ``vehicle/rpm/main``
+        unless ``publish_as`` renames it)."""
+        if key in self.publish_as:
+            return self.publish_as[key]
+        group, _, name = key.partition(".")
+        return f"vehicle/{group}/{name}"
+
     @property
     def functions(self) -> ManeuverFunctions:
         """The functions in use (keys and schedule together)."""
@@ -237,15 +301,23 @@ class PrescribedManeuver(Plugin):
         fn = c.functions
         with np.errstate(all="ignore"):
             s0 = self._state(0.0, np.array(self._position_start(), dtype=float))
-        outs = [shared(name, start=s0[name]) for name in
-                ("vehicle/position_N", "vehicle/q_NB", "vehicle/euler", "vehicle/v_N",
-                 "vehicle/omega_B")]
-        outs += [tilt_signal(name, start=s0[f"vehicle/tilt/{name}"],
-                             doc=f"tilt angle of {name}") for name in fn.tilt]
-        outs += [rpm_signal(name, start=s0[f"vehicle/rpm/{name}"],
-                            doc=f"rotational speed of {name} [rev/min]") for name in fn.rpm]
-        outs += [collective_signal(name, start=s0[f"vehicle/collective/{name}"],
-                                   doc=f"collective pitch of {name}") for name in fn.collective]
+        outs = []
+        if c.state:
+            outs += [shared(name, start=s0[name]) for name in _RESERVED]
+        makers = {"tilt": (tilt_signal, "tilt angle of {}"),
+                  "rpm": (rpm_signal, "rotational speed of {} [rev/min]"),
+                  "collective": (collective_signal, "collective pitch of {}")}
+        for group, (make, doc) in makers.items():
+            for name in getattr(fn, group):
+                key = f"{group}.{name}"
+                start = s0[c.signal_name(key)]
+                if key in c.publish_as:
+                    outs.append(Signal(c.publish_as[key], _GROUP_UNITS[group], (), start=start,
+                                       doc=f"schedule {key} ({doc.format(name)})"))
+                else:
+                    outs.append(make(name, start=start, doc=doc.format(name)))
+        outs += [Signal(c.publish_as[a], "rad", (), start=s0[c.publish_as[a]],
+                        doc=f"schedule {a} [rad]") for a in _ANGLES if a in c.publish_as]
         outs += [Signal(name, sig.unit, (), start=s0[name], doc=sig.doc)
                  for name, sig in c.signals.items()]
         return PluginSpec(outputs=outs, feedthrough=False, doc=self.doc_line())
@@ -313,7 +385,7 @@ class PrescribedManeuver(Plugin):
         pos = None if self.config.functions.position_N is not None else self._position_N
         out = self._state(to_s(self._t_ns), pos)
         for name in self.config.functions.rpm:
-            value = float(out[f"vehicle/rpm/{name}"])
+            value = float(out[self.config.signal_name(f"rpm.{name}")])
             if value < 0.0:
                 raise ValueError(f"plugin '{self.name}' config: rpm.{name}: {value:g} rev/min "
                                  f"< 0 at t = {to_s(self._t_ns):.6g} s (a rotor speed is >= 0; "
@@ -341,16 +413,16 @@ class PrescribedManeuver(Plugin):
         if np.any(pivot_B):
             position = position - rotate_B_to_N(q_NB, pivot_B)
             v_N = v_N - rotate_B_to_N(q_NB, np.cross(omega_B, pivot_B))
-        out = {
-            "vehicle/position_N": position,
-            "vehicle/q_NB": q_NB,
-            "vehicle/euler": euler,
-            "vehicle/v_N": v_N,
-            "vehicle/omega_B": omega_B,
-        }
+        out = {}
+        if c.state:
+            out.update({"vehicle/position_N": position, "vehicle/q_NB": q_NB,
+                        "vehicle/euler": euler, "vehicle/v_N": v_N, "vehicle/omega_B": omega_B})
+        for i, angle in enumerate(_ANGLES):
+            if angle in c.publish_as:
+                out[c.publish_as[angle]] = np.asarray(float(euler[i]))
         for group in ("tilt", "rpm", "collective"):
             for name, f in getattr(fn, group).items():
-                out[f"vehicle/{group}/{name}"] = np.asarray(float(f.value(t)))
+                out[c.signal_name(f"{group}.{name}")] = np.asarray(float(f.value(t)))
         for name, s in c.signals.items():
             out[name] = np.asarray(float(s.function.value(t)))
         return out

@@ -4,7 +4,8 @@ References (exact, written out here): the hover-trim speed of n isolated rotors,
 ``rpm = 60 sqrt(m g / (n rho CT D^4))``; the step-response definitions of
 :mod:`vortexhub.plugins.fmu.metrics` applied to a scripted response y = 1 - exp(-t/tau) whose
 10-90 % rise time is tau ln 9 (to the sampling interval, linear interpolation between samples);
-mean speed, pitch and power over a trim window.
+mean speed, pitch and power over a trim window; the transition window's extremes of the
+scripted altitude and pitch (written out in the test).
 """
 
 from __future__ import annotations
@@ -31,7 +32,8 @@ class Scripted(Plugin):
 
     def spec(self):
         outs = [shared("vehicle/position_N"), shared("vehicle/euler"), shared("vehicle/v_N"),
-                Signal("ctrl/z_sp", "m", (), start=0.0)]
+                Signal("ctrl/z_sp", "m", (), start=0.0),
+                Signal("ctrl/pitch_sp", "rad", (), start=0.0)]
         outs += [Signal(f"aero/{r}/{q}", u, (), start=0.0) for r in ROTORS
                  for q, u in (("thrust", "N"), ("rpm", "rpm"), ("power", "W"), ("CT", "1"),
                               ("CQ", "1"), ("torque", "N*m"))]
@@ -50,7 +52,8 @@ class Scripted(Plugin):
         out = {"vehicle/position_N": np.array([3.0 * t, 0.0, z]),
                "vehicle/euler": np.array([0.0, math.radians(-5.0), 0.0]),
                "vehicle/v_N": np.array([3.0, 0.0, 0.0]),
-               "ctrl/z_sp": 0.0 if t < T_STEP else -1.0}
+               "ctrl/z_sp": 0.0 if t < T_STEP else -1.0,
+               "ctrl/pitch_sp": 0.0 if t < T_STEP else math.radians(-2.0)}
         for r in ROTORS:
             out |= {f"aero/{r}/thrust": thrust, f"aero/{r}/rpm": 6000.0,
                     f"aero/{r}/power": 40.0, f"aero/{r}/CT": CT, f"aero/{r}/CQ": cq,
@@ -107,3 +110,21 @@ def test_bad_windows_are_config_errors():
     with pytest.raises(ValueError, match="sign must be 1 or -1"):
         MultirotorMonitor("quad", {"rotors": ["r1"], "mass": 1.0, "steps": {
             "a": {"setpoint": "s/x", "axis": 2, "sign": 2, "t_step": 0.0, "t_end": 1.0}}})
+
+
+def test_transition_window_figures(tmp_path):
+    # Window [0.2, 1.999] s: the scripted altitude rises 1 - exp(-(1.999 - 0.5)/0.2) and never
+    # sinks; pitch -5 deg throughout; against the set point (0, then -2 deg after T_STEP) the
+    # largest |pitch - set point| is 5 deg; without a set point, against the pitch at t0: 0.
+    _, fig = _run(tmp_path, transition={"t0": 0.2, "t1": 1.999,
+                                        "pitch_setpoint": "ctrl/pitch_sp"})
+    assert fig["transition_altitude_gain_m"] == pytest.approx(
+        1.0 - math.exp(-(1.999 - T_STEP) / TAU), rel=1e-6)
+    assert fig["transition_altitude_loss_m"] == 0.0
+    assert fig["transition_pitch_min_deg"] == pytest.approx(-5.0, abs=1e-9)
+    assert fig["transition_pitch_max_deg"] == pytest.approx(-5.0, abs=1e-9)
+    assert fig["transition_peak_pitch_excursion_deg"] == pytest.approx(5.0, abs=1e-9)
+    assert fig["transition_end_speed_mps"] == pytest.approx(3.0, rel=1e-12)
+    assert (tmp_path / "plots" / "multirotor_transition.png").is_file()
+    _, fig = _run(tmp_path, transition={"t0": 0.2, "t1": 1.999})
+    assert fig["transition_peak_pitch_excursion_deg"] == pytest.approx(0.0, abs=1e-9)

@@ -6,6 +6,7 @@ published attitudes (h = dt = 1e-4 s: truncation ~h^2 |omega|^3 ~ 1e-6 for these
 """
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -238,3 +239,44 @@ def test_rpm_going_negative_is_reported_at_setup_and_at_run_time():
     q.do_step(0, 100_000_000)
     with pytest.raises(ValueError, match=r"rpm\.front: -1000 rev/min < 0 at t = 0.1 s"):
         q.get_outputs()
+
+
+def test_schedules_for_free_flight_publish_no_state_and_rename_the_feed_forward():
+    # state: false (an FDM owns the vehicle state): only the schedules, and publish_as moves a
+    # function to another signal; the values are those of the functions (a linear table:
+    # exact at every tick).
+    p = PrescribedManeuver("sched", {
+        "state": False,
+        "schedule": {"columns": ["t", "tilt.main", "rpm.main", "collective.main", "pitch"],
+                     "rows": [[0.0, "90deg", 1000, 0.0, 0.0], [1.0, "0deg", 600, "6deg",
+                                                                "-4deg"]]},
+        "publish_as": {"rpm.main": "ctrl/rpm_ff/main", "tilt.main": "ctrl/tilt_ff/main",
+                       "pitch": "ctrl/pitch_sp"}})
+    spec = p.spec()
+    names = {s.name: s for s in spec.outputs}
+    assert set(names) == {"ctrl/rpm_ff/main", "ctrl/tilt_ff/main", "ctrl/pitch_sp",
+                          "vehicle/collective/main"}
+    assert (names["ctrl/rpm_ff/main"].unit, names["ctrl/pitch_sp"].unit) == ("rpm", "rad")
+    assert names["ctrl/rpm_ff/main"].start == 1000.0
+    res = drive(p, steps=10, dt=0.1)
+    t = res.times_s
+    np.testing.assert_allclose(res.outputs["ctrl/rpm_ff/main"], 1000.0 - 400.0 * t, atol=1e-9)
+    np.testing.assert_allclose(res.outputs["ctrl/tilt_ff/main"], (1 - t) * math.pi / 2,
+                               atol=1e-12)
+    np.testing.assert_allclose(res.outputs["ctrl/pitch_sp"], -4 * DEG * t, atol=1e-12)
+    np.testing.assert_allclose(res.outputs["vehicle/collective/main"], 6 * DEG * t, atol=1e-12)
+
+
+@pytest.mark.parametrize("config, fragment", [
+    ({"state": False, "velocity_N": [1, 0, 0]}, "publishes no vehicle state"),
+    ({"state": False, "pitch": "2deg"}, "'pitch' needs a signal in publish_as"),
+    ({"publish_as": {"pitch": "ctrl/p"}}, "only with state: false"),
+    ({"rpm": {"main": 900}, "publish_as": {"rpm.tail": "ctrl/x"}}, "not a function"),
+    ({"rpm": {"main": 900}, "publish_as": {"rpm.main": "vehicle/euler"}}, "published otherwise"),
+    ({"rpm": {"main": 900}, "publish_as": {"rpm.main": "rpm_ff"}}, "expected 'group/quantity'"),
+    ({"rpm": {"a": 900, "b": 800}, "publish_as": {"rpm.a": "ctrl/x", "rpm.b": "ctrl/x"}},
+     "two functions under one signal name"),
+])
+def test_free_flight_schedule_errors(config, fragment):
+    with pytest.raises(ValidationError, match=re.escape(fragment)):
+        PrescribedManeuver("sched", config)
