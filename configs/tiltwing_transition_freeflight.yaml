@@ -16,17 +16,26 @@
 #
 # Schedule: tiltwing_transition's tilt and collective columns to 1.75 s and its pitch column as
 # the set point; for a vehicle that accelerates on its own thrust the rotor speeds are held
-# longer (to 950/713 rpm at 1.75 s, 750/563 at 2.5 s, the cruise 600/450 from 3.0 s: with
-# tiltwing_transition's rpm it reached only 11 m/s), and the cruise tilts trim the pitch: the
-# tandem (front) wing lifts at CL 1.13 against the main wing's 0.73 at equal tilt, a nose-up
-# moment of ~0.87 kN m at 15 m/s (the vehicle is also statically unstable in pitch in cruise,
-# docs/maneuvers.md), which main +4 deg / tandem -5 deg take out (lift slope x area x arm).
+# longer (950/713 rpm at 1.75 s, 850/638 at 2.5 s, 700/525 at 3.25 s, the cruise 600/450 at
+# 4.0 s: with tiltwing_transition's rpm it reached only 11-12 m/s and sank 1.8 m), and the
+# cruise tilts trim the pitch and add lift: at equal tilt the tandem (front) wing lifts at CL
+# 1.13 against the main wing's 0.73, a nose-up moment of ~0.87 kN m at 15 m/s (the vehicle is
+# also statically unstable in pitch in cruise, docs/maneuvers.md), and the wings carry 78 % of
+# the weight; main +7 deg / tandem -2 deg take the moment out and add the lift (lift slope x
+# area x arm, at 15 m/s).
+#
+# Measured here (the full default run, 2026-12-18, 2-core AMD EPYC Zen 3, idle): status OK,
+# 1333 steps, 697 s wall (11.6 min; 0.52 s per step); transition_altitude_loss_m 0.60 (the
+# sink at 11-13 m/s, 2.5-3.6 s, before the speed builds up), transition_altitude_gain_m 0.05,
+# transition_peak_pitch_excursion_deg 2.15 (pitch -4.24 ... +2.15 deg against the set point's
+# -4 ... 0), transition_end_speed_mps 13.4 (still accelerating: the cruise rpm from 4.0 s);
+# at the end main/CL 1.31, tandem/CL 0.94 (on 15 m/s), rotors CT 0.10 main, 0.08 tandem.
 #
 # Aero numerics: tiltwing_transition's reduced fidelity (7-element blades, 20-strip wings, 1
 # particle per node and step, sigma 0.15 m, Euler, FMM 1e-3, a body box and 20000 particles at
 # most), so the default run stays within its 30-minute budget on 2 cores.
 #
-# Figures (summary.json, the multirotor monitor's transition window 0.25-3.5 s):
+# Figures (summary.json, the multirotor monitor's transition window 0.25-4.0 s):
 # transition_altitude_loss_m (largest drop below the altitude at the window's start),
 # transition_altitude_gain_m, transition_peak_pitch_excursion_deg (largest |pitch - pitch_sp|),
 # transition_pitch_min_deg / max_deg, transition_end_speed_mps; and, as in tiltwing_transition,

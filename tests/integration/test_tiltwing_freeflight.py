@@ -8,7 +8,9 @@ References and tolerances:
   (``vehicle/rpm/*`` in the MCAP equal to the schedule at rest, where the errors are zero, to
   1e-9 relative), the transition figures are in ``summary.json``;
 - plot-maneuver draws the schedule (its PNG signature) with the renamed signals;
-- (validation marker) the full default run: status OK (no divergence), the figures printed.
+- (validation marker) the full default run: status OK (no divergence) and the scenario's
+  design goals, not a physical reference: altitude loss below 1 m, pitch within 5 deg of its
+  set point, 12-18 m/s at the end (measured 0.60 m, 2.15 deg, 13.4 m/s; docs/maneuvers.md).
 """
 
 from __future__ import annotations
@@ -70,7 +72,7 @@ def test_plot_maneuver_shows_the_schedule(tmp_path):
 
 @pytest.mark.validation
 def test_freeflight_default_run(tmp_path):
-    """The packaged default: hover -> transition in free flight (30-minute class run)."""
+    """The packaged default: hover -> transition in free flight (~12 min here)."""
     out = tmp_path / "run"
     result = CliRunner().invoke(app, ["run", NAME, "--out", str(out), "-q"])
     assert result.exit_code == 0, result.output
@@ -78,4 +80,6 @@ def test_freeflight_default_run(tmp_path):
     assert summary["status"] == "OK"
     figures = summary["figures"]
     print({k: figures[k] for k in FIGURES}, f"wall {summary['wall_s']:.0f} s")
-    assert all(math.isfinite(figures[k]) for k in FIGURES)
+    assert figures["transition_altitude_loss_m"] < 1.0
+    assert figures["transition_peak_pitch_excursion_deg"] < 5.0
+    assert 12.0 < figures["transition_end_speed_mps"] < 18.0
