@@ -16,10 +16,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from fmu_helpers import start as start_fmu
 
 from vortexhub.adapters.fmi import FMU, read_model_info
 from vortexhub.adapters.fmi_model import REAL_TYPES
-from vortexhub.plugins.fmu import build
 from vortexhub.runner import run
 
 VERSIONS = (2, 3)
@@ -28,24 +28,9 @@ G = 9.80665
 
 
 @pytest.fixture(scope="module")
-def quad(tmp_path_factory):
+def quad(shipped_fmu):
     """The four FMUs, FMI 2 and 3, keyed ``(name, version)``; skipped without a compiler."""
-    try:
-        build.find_compiler()
-    except build.FMUBuildError as exc:
-        pytest.skip(f"test FMUs need a C compiler: {exc}")
-    out = tmp_path_factory.mktemp("quad_fmus")
-    return {(n, v): build.build_fmu(n, v, out) for n in NAMES for v in VERSIONS}
-
-
-def _start(fmu, reals=None, ints=None):
-    fmu.setup_experiment(0.0)
-    fmu.enter_initialization_mode()
-    if reals:
-        fmu.set_real(list(reals), list(reals.values()))
-    if ints:
-        fmu.set_integer(list(ints), list(ints.values()))
-    fmu.exit_initialization_mode()
+    return {(n, v): shipped_fmu(n, v) for n in NAMES for v in VERSIONS}
 
 
 def _second_order(t, wn, zeta):
@@ -78,7 +63,7 @@ def test_parameter_starts_are_the_c_defaults(quad, name, version):
     reals = [n for n, v in params.items() if v.type in REAL_TYPES]
     ints = [n for n in params if n not in reals]
     with FMU(quad[name, version], "defaults") as fmu:
-        _start(fmu)
+        start_fmu(fmu)
         got = dict(zip(reals, fmu.get_real(reals), strict=True))
         got.update(zip(ints, fmu.get_integer(ints), strict=True) if ints else {})
         fmu.terminate()
@@ -99,7 +84,7 @@ def test_mixer_is_the_inverse_of_the_allocation_matrix(quad, version, geometry):
     a = _allocation(geometry.get("arm_length", 0.225), geometry.get("arm_angle", math.pi / 4))
     rng = np.random.default_rng(16)
     with FMU(quad["quad_mixer", version], "mixer") as fmu:
-        _start(fmu, geometry)
+        start_fmu(fmu, geometry)
         for _ in range(20):
             u = np.array([rng.uniform(8.0, 16.0), *rng.uniform(-0.2, 0.2, 2),
                           rng.uniform(-0.02, 0.02)])
@@ -126,7 +111,7 @@ def test_mixer_saturation_clips_thrust_then_rpm(quad, version):
              ([0.5, 0.0, 0.0, 0.0], 4),     # below rpm_min on every rotor
              ([11.7, 0.1, -0.1, 0.01], 0)]  # inside the limits
     with FMU(quad["quad_mixer", version], "mixer") as fmu:
-        _start(fmu, limits)
+        start_fmu(fmu, limits)
         for u, n_sat in cases:
             fmu.set_real(["thrust", "tau_x", "tau_y", "tau_z"], u)
             rpm = np.array(fmu.get_real([f"rpm_{i}" for i in range(1, 5)]))
@@ -151,7 +136,7 @@ def test_reaction_torque_opposes_the_spin_of_each_rotor(quad, version, dirs):
     k_q = 1.1e-9
     z_b = np.array([0.0, 0.0, 1.0])
     with FMU(quad["quad_mixer", version], "mixer") as fmu:
-        _start(fmu, ints={f"dir_{i + 1}": d for i, d in enumerate(dirs)})
+        start_fmu(fmu, ints={f"dir_{i + 1}": d for i, d in enumerate(dirs)})
         fmu.set_real(["thrust", "tau_z"], [11.768, 0.02])   # hover thrust, yaw right (+z_B)
         rpm = np.array(fmu.get_real([f"rpm_{i}" for i in range(1, 5)]))
         fmu.terminate()
@@ -169,7 +154,7 @@ def test_mixer_refuses_a_singular_allocation(quad, version):
     from vortexhub.adapters.fmi import FMIError
 
     with FMU(quad["quad_mixer", version], "mixer") as fmu, pytest.raises(FMIError) as info:
-        _start(fmu, ints={"dir_3": 1, "dir_4": 1})
+        start_fmu(fmu, ints={"dir_3": 1, "dir_4": 1})
     assert "the allocation matrix is singular" in str(info.value)
 
 
@@ -182,7 +167,7 @@ def _attitude_loop(path, h, t_end, start, setpoint, params, disturbance=(0.0, 0.
     theta, omega = np.array(start, float), np.zeros(3)
     rows = [theta.copy()]
     with FMU(path, "att") as fmu:
-        _start(fmu, params)
+        start_fmu(fmu, params)
         fmu.set_real(["roll_sp", "pitch_sp", "yaw_sp"], list(setpoint))
         for k in range(round(t_end / h)):
             fmu.set_real(["roll", "pitch", "yaw", "p", "q", "r"], [*theta, *omega])
@@ -234,7 +219,7 @@ def test_attitude_integral_removes_a_constant_disturbance_and_limits_hold(quad, 
                               (0.1, -0.05, 0.2), params, disturbance=(0.05, -0.05, 0.01))
     np.testing.assert_allclose(theta[-1], [0.1, -0.05, 0.2], atol=1e-6)
     with FMU(quad["quad_attitude", version], "att") as fmu:
-        _start(fmu, {"tau_max_x": 0.3, "tau_max_z": 0.05})
+        start_fmu(fmu, {"tau_max_x": 0.3, "tau_max_z": 0.05})
         fmu.set_real(["roll_sp", "yaw_sp", "yaw"], [1.0, 3.0, -3.0])
         tau = fmu.get_real(["tau_x", "tau_y", "tau_z"])
         fmu.terminate()
@@ -249,7 +234,7 @@ def _altitude_loop(path, h, t_end, params, plant_mass, z_sp=-1.0):
     z = vz = 0.0
     zs, thrusts = [z], []
     with FMU(path, "pos") as fmu:
-        _start(fmu, params)
+        start_fmu(fmu, params)
         fmu.set_real(["z_sp"], [z_sp])
         for k in range(round(t_end / h)):
             fmu.set_real(["z", "vz"], [z, vz])
@@ -305,7 +290,7 @@ def test_altitude_integral_runs_only_inside_its_band(quad, version):
     m, ki, h = 1.2, 2.0, 0.01
     for e_z, grows in ((0.2, True), (0.5, False)):
         with FMU(quad["quad_position", version], "pos") as fmu:
-            _start(fmu, {"mass": m, "ki_z": ki, "z_int_zone": 0.3})
+            start_fmu(fmu, {"mass": m, "ki_z": ki, "z_int_zone": 0.3})
             fmu.set_real(["z_sp"], [e_z])
             thrust = []
             for k in range(3):
@@ -347,7 +332,7 @@ def test_horizontal_set_point_gives_the_documented_attitude(quad, version, x_sp,
     # Reference: the law of docs/fmu.md evaluated here (1e-12); the tilt limit holds exactly.
     r = {"mass": 1.2, "kp_xy": 1.0, "v_xy_max": 3.0, "kp_vxy": 2.0, "tilt_max": 0.4}
     with FMU(quad["quad_position", version], "pos") as fmu:
-        _start(fmu, {k: v for k, v in r.items()})
+        start_fmu(fmu, {k: v for k, v in r.items()})
         fmu.set_real(["x_sp", "y_sp", "yaw_sp", "vx_ff", "vy_ff"], [x_sp, y_sp, yaw, *v_ff])
         roll, pitch, yaw_cmd, thrust, vx_sp, vy_sp = fmu.get_real(
             ["roll_cmd", "pitch_cmd", "yaw_cmd", "thrust", "vx_sp", "vy_sp"])
@@ -373,7 +358,7 @@ def test_motor_lag_is_the_exact_first_order_response(quad, version):
     tau, start, h = 0.05, 3000.0, 1e-3
     cmd = np.array([6000.0, 5000.0, 4000.0, 7000.0])
     with FMU(quad["motor_lag", version], "lag") as fmu:
-        _start(fmu, {"tau": tau, "rpm_start": start})
+        start_fmu(fmu, {"tau": tau, "rpm_start": start})
         rows = [fmu.get_real([f"rpm_{i}" for i in range(1, 5)])]
         fmu.set_real([f"rpm_cmd_{i}" for i in range(1, 5)], list(cmd))
         assert fmu.get_real(["rpm_1"]) == [start]   # no direct feedthrough
@@ -492,7 +477,8 @@ def _fly(quad, plant_mass, h=0.01, t_end=12.0, substeps=5):
     a = _allocation()
     fmus = {n: FMU(quad[n, 2], n) for n in NAMES}
     for n, f in fmus.items():
-        _start(f, {"rpm_start": math.sqrt(plant_mass * G / 4 / k_t)} if n == "motor_lag" else None)
+        lag_start = {"rpm_start": math.sqrt(plant_mass * G / 4 / k_t)}
+        start_fmu(f, lag_start if n == "motor_lag" else None)
     pos, att, mix, lag = (fmus[n] for n in NAMES)
     p, v, c_nb, w = np.zeros(3), np.zeros(3), np.eye(3), np.zeros(3)
     rows = []

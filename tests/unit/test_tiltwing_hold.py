@@ -18,10 +18,10 @@ import math
 
 import numpy as np
 import pytest
+from fmu_helpers import start as start_fmu
 
 from vortexhub.adapters.fmi import FMU, read_model_info
 from vortexhub.adapters.fmi_model import REAL_TYPES
-from vortexhub.plugins.fmu import build
 
 VERSIONS = (2, 3)
 MASS, IYY = 130.0, 290.0
@@ -34,22 +34,9 @@ PARAMS = {"mass": MASS, "Iyy": IYY, **GEOMETRY, **KT, **CLAS, "rpm_tau": 0.0, "t
 
 
 @pytest.fixture(scope="module")
-def hold(tmp_path_factory):
+def hold(shipped_fmu):
     """The FMU, FMI 2 and 3, by version; skipped without a compiler."""
-    try:
-        build.find_compiler()
-    except build.FMUBuildError as exc:
-        pytest.skip(f"test FMUs need a C compiler: {exc}")
-    out = tmp_path_factory.mktemp("tiltwing_hold")
-    return {v: build.build_fmu("tiltwing_hold", v, out) for v in VERSIONS}
-
-
-def _start(fmu, params):
-    fmu.setup_experiment(0.0)
-    fmu.enter_initialization_mode()
-    if params:
-        fmu.set_real(list(params), list(params.values()))
-    fmu.exit_initialization_mode()
+    return {v: shipped_fmu("tiltwing_hold", v) for v in VERSIONS}
 
 
 def _k_t(system, tilt):
@@ -82,7 +69,7 @@ OUTPUTS = ["rpm_main", "rpm_tandem", "tilt_main", "tilt_tandem", "force_up_cmd",
 
 def _evaluate(path, inputs, params=PARAMS):
     with FMU(path, "hold") as fmu:
-        _start(fmu, params)
+        start_fmu(fmu, params)
         fmu.set_real(list(inputs), list(inputs.values()))
         out = dict(zip(OUTPUTS, fmu.get_real(OUTPUTS), strict=True))
         fmu.terminate()
@@ -102,7 +89,7 @@ def test_parameter_starts_are_the_c_defaults(hold, version):
     info = read_model_info(hold[version])
     params = {n: v for n, v in info.variables.items() if v.causality == "parameter"}
     with FMU(hold[version], "defaults") as fmu:
-        _start(fmu, {})
+        start_fmu(fmu, {})
         got = dict(zip(params, fmu.get_real(list(params)), strict=True))
         fmu.terminate()
     assert got == {n: float(params[n].start) for n in params}
@@ -199,7 +186,7 @@ def test_actuator_lags_are_exact_first_order_responses(hold, version):
     taus = {"rpm": 0.05, "tilt": 0.02}
     h = 4e-3
     with FMU(hold[version], "lagged") as fmu:
-        _start(fmu, {**laws, "rpm_tau": taus["rpm"], "tilt_tau": taus["tilt"]})
+        start_fmu(fmu, {**laws, "rpm_tau": taus["rpm"], "tilt_tau": taus["tilt"]})
         fmu.set_real(list(inputs), list(inputs.values()))
         for k in range(40):
             out = dict(zip(OUTPUTS, fmu.get_real(OUTPUTS), strict=True))
@@ -220,7 +207,7 @@ def _hover_loop(path, h, t_end, params, plant_mass=MASS, z_sp=0.0, pitch_sp=0.0)
     zs, thetas = [z], [theta]
     weight_ff = MASS * 9.80665          # what the feed-forward carries
     with FMU(path, "hold") as fmu:
-        _start(fmu, params)
+        start_fmu(fmu, params)
         for k in range(round(t_end / h)):
             sp = pitch_sp(k * h) if callable(pitch_sp) else pitch_sp
             inputs = _state(z_sp=z_sp, z=z, vz=vz, pitch_sp=sp, pitch=theta, q=q)

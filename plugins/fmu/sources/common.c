@@ -1,4 +1,4 @@
-/* Failure injection shared by the test models. */
+/* Failure injection and small helpers shared by the shipped models. */
 #include <stdio.h>
 
 #include "model.h"
@@ -22,4 +22,12 @@ int model_check_terminate(double terminate_at, double t_end, char *msg, size_t n
         return MODEL_TERMINATE;
     }
     return MODEL_OK;
+}
+
+double model_clamp(double u, double lo, double hi) { return u < lo ? lo : (u > hi ? hi : u); }
+
+double model_integrate(double integral, double e, double h, double ki, double lim) {
+    double next = integral + e * h;
+    if (ki > 0.0) next = model_clamp(next, -lim / ki, lim / ki);
+    return next;
 }

@@ -43,4 +43,10 @@ int model_step(ModelData *m, double t, double h, char *msg, size_t n);
 int model_check_fail(double fail_at, double t, double h, char *msg, size_t n);
 int model_check_terminate(double terminate_at, double t_end, char *msg, size_t n);
 
+/* u limited to [lo, hi]. */
+double model_clamp(double u, double lo, double hi);
+
+/* One integrator step of a PID: I + e h, kept where |ki I| <= lim (any I when ki <= 0). */
+double model_integrate(double integral, double e, double h, double ki, double lim);
+
 #endif

@@ -4,7 +4,7 @@
  * the next step (one sample of computation delay, so u has no direct feedthrough):
  *   I_k+1 = I_k + e_k h                           (not integrated while saturating further)
  *   D_k   = -(y_k - y_k-1) / h                    (derivative on the measurement; 0 at k = 0)
- *   u_k+1 = clamp(kp e_k + ki I_k+1 + kd D_k, u_min, u_max)
+ *   u_k+1 = model_clamp(kp e_k + ki I_k+1 + kd D_k, u_min, u_max)
  * With enable = false the output is u_start and the integrator holds.
  */
 #include <string.h>
@@ -40,8 +40,6 @@ int model_exit_init(ModelData *m, char *msg, size_t n) {
     return MODEL_OK;
 }
 
-static double clamp(double u, double lo, double hi) { return u < lo ? lo : (u > hi ? hi : u); }
-
 int model_step(ModelData *m, double t, double h, char *msg, size_t n) {
     double *r = m->r;
     int status = model_check_fail(r[FAIL_AT], t, h, msg, n);
@@ -56,7 +54,7 @@ int model_step(ModelData *m, double t, double h, char *msg, size_t n) {
             u = r[KP] * e + r[KI] * integral + r[KD] * d;
         }
         r[INTEGRAL] = integral;
-        r[U] = clamp(u, r[U_MIN], r[U_MAX]);
+        r[U] = model_clamp(u, r[U_MIN], r[U_MAX]);
     } else {
         r[U] = r[U_START];
     }

@@ -4,7 +4,7 @@
  *
  * Per axis (roll: Ixx, p; pitch: Iyy, q; yaw: Izz, r), on the 3-2-1 Euler angles:
  *   e     = angle_sp - angle                      (yaw: wrapped to [-pi, pi))
- *   tau   = clamp(I (kp e + clamp(ki E, +-int_max) - kd w), +-tau_max)
+ *   tau   = model_clamp(I (kp e + model_clamp(ki E, +-int_max) - kd w), +-tau_max)
  *   E_k+1 = E_k + e_k h, held while tau is limited in the direction e pushes
  * The damping uses the body rate w (p, q, r), equal to the Euler rate near level attitude, so
  * the closed loop on I theta'' = tau is theta'' + kd theta' + kp theta = kp theta_sp
@@ -46,8 +46,6 @@ void model_defaults(ModelData *m) {
     r[INT_MAX] = 5.0;
 }
 
-static double clamp(double u, double lo, double hi) { return u < lo ? lo : (u > hi ? hi : u); }
-
 /* An angle difference wrapped to [-pi, pi). */
 static double wrap(double a) { return a - 2.0 * PI * floor((a + PI) / (2.0 * PI)); }
 
@@ -78,9 +76,9 @@ static int axis(ModelData *m, int k, double *e_out) {
     if (k == 2) e = wrap(e);
     double kp = r[KP_ROLL + 3 * k], ki = r[KI_ROLL + 3 * k], kd = r[KD_ROLL + 3 * k];
     double lim = r[INT_MAX], tau_max = r[TAU_MAX_X + k];
-    double alpha = kp * e + clamp(ki * r[E_ROLL + k], -lim, lim) - kd * r[P + k];
+    double alpha = kp * e + model_clamp(ki * r[E_ROLL + k], -lim, lim) - kd * r[P + k];
     double tau = r[IXX + k] * alpha;
-    r[TAU_X + k] = clamp(tau, -tau_max, tau_max);
+    r[TAU_X + k] = model_clamp(tau, -tau_max, tau_max);
     *e_out = e;
     return (tau > tau_max && e > 0.0) || (tau < -tau_max && e < 0.0);
 }
@@ -109,7 +107,7 @@ int model_step(ModelData *m, double t, double h, char *msg, size_t n) {
         double ki = r[KI_ROLL + 3 * k];
         if (held) continue;
         double next = r[E_ROLL + k] + e * h;
-        if (ki > 0.0) next = clamp(next, -r[INT_MAX] / ki, r[INT_MAX] / ki);
+        if (ki > 0.0) next = model_clamp(next, -r[INT_MAX] / ki, r[INT_MAX] / ki);
         r[E_ROLL + k] = next;
     }
     m->i[N_STEPS] += 1;

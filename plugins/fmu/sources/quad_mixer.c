@@ -11,7 +11,7 @@
  *   thrust = sum T_i,  tau_x = -sum y_i T_i,  tau_y = sum x_i T_i,
  *   tau_z = sum dir_i (k_Q / k_T) T_i
  * Mixing: T = A^-1 u (Gauss-Jordan, partial pivoting), T_i clipped to >= 0, then
- * rpm_i = clamp(sqrt(T_i / k_T), rpm_min, rpm_max); thrust_i = k_T rpm_i^2 is what that command
+ * rpm_i = model_clamp(sqrt(T_i / k_T), rpm_min, rpm_max); thrust_i = k_T rpm_i^2 is what that command
  * gives, n_saturated counts the rotors clipped by either step.
  */
 #include <math.h>
@@ -44,8 +44,6 @@ void model_defaults(ModelData *m) {
     m->i[DIR_1 + 2] = -1;
     m->i[DIR_1 + 3] = -1;
 }
-
-static double clamp(double u, double lo, double hi) { return u < lo ? lo : (u > hi ? hi : u); }
 
 /* The inverse of the allocation matrix; returns 0 if it is singular. */
 static int inverse(const ModelData *m, double inv[4][4]) {
@@ -130,7 +128,7 @@ void model_outputs(ModelData *m) {
         double t = 0.0;
         for (int j = 0; j < 4; j++) t += inv[i][j] * r[THRUST + j];
         double rpm_raw = t > 0.0 ? sqrt(t / r[K_T]) : 0.0;
-        double rpm = clamp(rpm_raw, r[RPM_MIN], r[RPM_MAX]);
+        double rpm = model_clamp(rpm_raw, r[RPM_MIN], r[RPM_MAX]);
         saturated += (t < 0.0 || rpm != rpm_raw);
         r[RPM_1 + i] = rpm;
         r[THRUST_1 + i] = r[K_T] * rpm * rpm;

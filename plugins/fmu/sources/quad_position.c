@@ -3,17 +3,17 @@
  * integrator states, which doStep advances (forward Euler, e_k h) over [t_k, t_k+1].
  *
  * Altitude (z down): e_z = z_sp - z
- *   a_z   = kp_z e_z + clamp(ki_z I_z, +-a_int_max) + kd_z (vz_ff - vz)  (down accel. [m/s2])
+ *   a_z   = kp_z e_z + model_clamp(ki_z I_z, +-a_int_max) + kd_z (vz_ff - vz)  (down accel. [m/s2])
  *   d     = g - a_z                                                   (thrust / m, vertical part)
  * Horizontal cascade: v_sp = kp_xy (p_sp - p) + v_ff, |v_sp| <= v_xy_max
- *   a_h   = kp_vxy (v_sp - v) + clamp(ki_vxy I_v, +-a_int_max) - kd_vxy dv/dt
+ *   a_h   = kp_vxy (v_sp - v) + model_clamp(ki_vxy I_v, +-a_int_max) - kd_vxy dv/dt
  *   (dv/dt the backward difference of the measured velocity over the last step, 0 at first)
  * Heading frame (rotated by yaw_sp): a_f = cos(psi) a_N + sin(psi) a_E,
  *                                    a_r = -sin(psi) a_N + cos(psi) a_E
  * Tilt limit: |a_h| <= d_c tan(tilt_max) with d_c = max(d, 0.1 g) (direction kept).
  * Attitude (3-2-1 Euler, thrust along -z_B): pitch = atan2(-a_f, d_c),
  *   roll = atan2(a_r cos(pitch), d_c): the thrust vector m (a_f, a_r, -d_c) in the heading frame.
- * Thrust: T = clamp(m d / (cos roll cos pitch), thrust_min, thrust_max).
+ * Thrust: T = model_clamp(m d / (cos roll cos pitch), thrust_min, thrust_max).
  * Anti-windup: I_z integrates only while |e_z| <= z_int_zone and holds while T is limited in
  * the direction e_z pushes; I_v integrates only while |p_sp - p| <= xy_int_zone and holds while
  * the tilt is limited; every integral term is clamped to +-a_int_max.
@@ -56,8 +56,6 @@ void model_defaults(ModelData *m) {
     r[Z_INT_ZONE] = 0.3;
     r[XY_INT_ZONE] = 0.3;
 }
-
-static double clamp(double u, double lo, double hi) { return u < lo ? lo : (u > hi ? hi : u); }
 
 static int check_parameters(const double *r, char *msg, size_t n) {
     if (!(r[MASS] > 0.0)) {
@@ -103,7 +101,7 @@ static Law control(ModelData *m) {
     double lim = r[A_INT_MAX];
     /* altitude */
     w.e_z = r[Z_SP] - r[Z];
-    double a_z = r[KP_Z] * w.e_z + clamp(r[KI_Z] * r[I_Z], -lim, lim)
+    double a_z = r[KP_Z] * w.e_z + model_clamp(r[KI_Z] * r[I_Z], -lim, lim)
                  + r[KD_Z] * (r[VZ_FF] - r[VZ]);
     double d = r[G] - a_z;
     /* horizontal position -> velocity set point */
@@ -124,8 +122,8 @@ static Law control(ModelData *m) {
         dvn = (r[VX] - r[VX_PREV]) / r[H_PREV];
         dve = (r[VY] - r[VY_PREV]) / r[H_PREV];
     }
-    double a_n = r[KP_VXY] * w.e_vn + clamp(r[KI_VXY] * r[I_N], -lim, lim) - r[KD_VXY] * dvn;
-    double a_e = r[KP_VXY] * w.e_ve + clamp(r[KI_VXY] * r[I_E], -lim, lim) - r[KD_VXY] * dve;
+    double a_n = r[KP_VXY] * w.e_vn + model_clamp(r[KI_VXY] * r[I_N], -lim, lim) - r[KD_VXY] * dvn;
+    double a_e = r[KP_VXY] * w.e_ve + model_clamp(r[KI_VXY] * r[I_E], -lim, lim) - r[KD_VXY] * dve;
     /* heading frame, tilt limit */
     double c = cos(r[YAW_SP]), s = sin(r[YAW_SP]);
     double a_f = c * a_n + s * a_e, a_r = -s * a_n + c * a_e;
@@ -142,7 +140,7 @@ static Law control(ModelData *m) {
     r[ROLL_CMD] = roll;
     r[YAW_CMD] = r[YAW_SP];
     w.thrust_raw = r[MASS] * d / (cos(roll) * cos(pitch));
-    r[THRUST] = clamp(w.thrust_raw, r[THRUST_MIN], r[THRUST_MAX]);
+    r[THRUST] = model_clamp(w.thrust_raw, r[THRUST_MIN], r[THRUST_MAX]);
     return w;
 }
 
@@ -157,13 +155,6 @@ int model_exit_init(ModelData *m, char *msg, size_t n) {
     return status;
 }
 
-/* One integrator: I + e h, clamped so that |ki I| <= lim. */
-static double integrate(double integral, double e, double h, double ki, double lim) {
-    double next = integral + e * h;
-    if (ki > 0.0) next = clamp(next, -lim / ki, lim / ki);
-    return next;
-}
-
 int model_step(ModelData *m, double t, double h, char *msg, size_t n) {
     (void)t;
     double *r = m->r;
@@ -174,10 +165,10 @@ int model_step(ModelData *m, double t, double h, char *msg, size_t n) {
     int z_held = (w.thrust_raw < r[THRUST_MIN] && w.e_z > 0.0) ||
                  (w.thrust_raw > r[THRUST_MAX] && w.e_z < 0.0);
     if (!z_held && fabs(w.e_z) <= r[Z_INT_ZONE])
-        r[I_Z] = integrate(r[I_Z], w.e_z, h, r[KI_Z], r[A_INT_MAX]);
+        r[I_Z] = model_integrate(r[I_Z], w.e_z, h, r[KI_Z], r[A_INT_MAX]);
     if (!w.tilt_limited && hypot(r[X_SP] - r[X], r[Y_SP] - r[Y]) <= r[XY_INT_ZONE]) {
-        r[I_N] = integrate(r[I_N], w.e_vn, h, r[KI_VXY], r[A_INT_MAX]);
-        r[I_E] = integrate(r[I_E], w.e_ve, h, r[KI_VXY], r[A_INT_MAX]);
+        r[I_N] = model_integrate(r[I_N], w.e_vn, h, r[KI_VXY], r[A_INT_MAX]);
+        r[I_E] = model_integrate(r[I_E], w.e_ve, h, r[KI_VXY], r[A_INT_MAX]);
     }
     r[VX_PREV] = r[VX];
     r[VY_PREV] = r[VY];

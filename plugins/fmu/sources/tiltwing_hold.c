@@ -10,8 +10,8 @@
  * and it points gamma_s = tau_s + theta above the horizon.
  *
  * Loops (PID, errors e_up = z - z_sp [m] up, e_th = pitch_sp - pitch [rad]):
- *   F_up = mass (kp_z e_up + clamp(ki_z I_z, +-a_int_max) + kd_z vz)            [N]
- *   M_y  = Iyy (kp_pitch e_th + clamp(ki_pitch I_th, +-alpha_int_max)
+ *   F_up = mass (kp_z e_up + model_clamp(ki_z I_z, +-a_int_max) + kd_z vz)            [N]
+ *   M_y  = Iyy (kp_pitch e_th + model_clamp(ki_pitch I_th, +-alpha_int_max)
  *               + kd_pitch (w_sp dpitch_sp/dt - q))                              [N m]
  * with dpitch_sp/dt the backward difference of the set point over the last step (0 at the
  * first) and w_sp = setpoint_rate_weight (1: a moving set point is followed without the lag
@@ -32,7 +32,7 @@
  * E = x_t - x_m: in hover (qbar = 0) the rotors do everything, in cruise mostly the wings.
  * Rotor speeds: T_rotor,s = kT_s rpm_ff_s^2 + (dT_s +- d) / rotors_per_system with
  * kT_s = kT_cruise_s + (kT_hover_s - kT_cruise_s) sin(tau_ff_s) (clamped to [0, 1]);
- * rpm_s = sqrt(clamp(T_rotor,s / kT_s, rpm_min^2, rpm_max^2)).
+ * rpm_s = sqrt(model_clamp(T_rotor,s / kT_s, rpm_min^2, rpm_max^2)).
  * Tilts: tilt_s = tilt_ff_s + dtau_s, |dtau_s| <= tilt_authority with the pitch part first:
  * the pitch corrections scaled down to the authority if alone beyond it, then the altitude
  * part scaled by the largest k in [0, 1] that keeps both tilts within it (each part keeps
@@ -108,8 +108,6 @@ void model_defaults(ModelData *m) {
     r[SETPOINT_RATE_WEIGHT] = 1.0;
 }
 
-static double clamp(double u, double lo, double hi) { return u < lo ? lo : (u > hi ? hi : u); }
-
 static int check_parameters(const double *r, char *msg, size_t n) {
     if (!(r[MASS] > 0.0) || !(r[IYY] > 0.0) || !(r[G] > 0.0)) {
         snprintf(msg, n, "mass, Iyy and g must be > 0 (got %.9g kg, %.9g kg m2, %.9g m/s2)",
@@ -158,7 +156,7 @@ static int check_parameters(const double *r, char *msg, size_t n) {
 
 /* kT of one system at its feed-forward tilt [N/rpm2]. */
 static double thrust_factor(double hover, double cruise, double tilt) {
-    double s = clamp(sin(tilt), 0.0, 1.0);
+    double s = model_clamp(sin(tilt), 0.0, 1.0);
     return cruise + (hover - cruise) * s;
 }
 
@@ -167,14 +165,14 @@ static double rotor_speed(const double *r, double thrust, double k_t, int *limit
     double lo = r[RPM_MIN] * r[RPM_MIN], hi = r[RPM_MAX] * r[RPM_MAX];
     double w2 = thrust / k_t;
     if (w2 < lo || w2 > hi) *limited = 1;
-    return sqrt(clamp(w2, lo, hi));
+    return sqrt(model_clamp(w2, lo, hi));
 }
 
 /* The largest k in [0, 1] with |base + k add| <= lim (|base| <= lim). */
 static double authority_left(double base, double add, double lim) {
     if (add == 0.0) return 1.0;
     double k = add > 0.0 ? (lim - base) / add : (-lim - base) / add;
-    return clamp(k, 0.0, 1.0);
+    return model_clamp(k, 0.0, 1.0);
 }
 
 enum { HOLD_Z = 1, HOLD_PITCH = 2 };
@@ -183,12 +181,12 @@ enum { HOLD_Z = 1, HOLD_PITCH = 2 };
 static int control(ModelData *m) {
     double *r = m->r;
     double e_up = r[Z] - r[Z_SP], e_th = r[PITCH_SP] - r[PITCH];
-    double f_up = r[MASS] * (r[KP_Z] * e_up + clamp(r[KI_Z] * r[I_Z], -r[A_INT_MAX], r[A_INT_MAX])
+    double f_up = r[MASS] * (r[KP_Z] * e_up + model_clamp(r[KI_Z] * r[I_Z], -r[A_INT_MAX], r[A_INT_MAX])
                              + r[KD_Z] * r[VZ]);
     double sp_rate = m->i[HAS_PREV] && r[H_PREV] > 0.0
                      ? (r[PITCH_SP] - r[PITCH_SP_PREV]) / r[H_PREV] : 0.0;
     double m_y = r[IYY] * (r[KP_PITCH] * e_th
-                           + clamp(r[KI_PITCH] * r[I_TH], -r[ALPHA_INT_MAX], r[ALPHA_INT_MAX])
+                           + model_clamp(r[KI_PITCH] * r[I_TH], -r[ALPHA_INT_MAX], r[ALPHA_INT_MAX])
                            + r[KD_PITCH] * (r[SETPOINT_RATE_WEIGHT] * sp_rate - r[Q]));
     r[FORCE_UP_CMD] = f_up;
     r[MOMENT_CMD] = m_y;
@@ -229,15 +227,15 @@ static int control(ModelData *m) {
     int hold = limited ? HOLD_Z | HOLD_PITCH : 0;
     if (k_a < 1.0) hold |= HOLD_Z;
     if (k_p < 1.0) hold |= HOLD_PITCH;
-    r[RAW_TILT_TANDEM] = clamp(pt + k_a * at, -lim, lim);
-    r[RAW_TILT_MAIN] = clamp(pm + k_a * am, -lim, lim);
+    r[RAW_TILT_TANDEM] = model_clamp(pt + k_a * at, -lim, lim);
+    r[RAW_TILT_MAIN] = model_clamp(pm + k_a * am, -lim, lim);
     /* actuators: the lagged corrections (the raw ones at once without a lag) */
     double c_rpm_t = r[RPM_TAU] > 0.0 ? r[C_RPM_TANDEM] : r[RAW_RPM_TANDEM];
     double c_rpm_m = r[RPM_TAU] > 0.0 ? r[C_RPM_MAIN] : r[RAW_RPM_MAIN];
     double c_tilt_t = r[TILT_TAU] > 0.0 ? r[C_TILT_TANDEM] : r[RAW_TILT_TANDEM];
     double c_tilt_m = r[TILT_TAU] > 0.0 ? r[C_TILT_MAIN] : r[RAW_TILT_MAIN];
-    r[RPM_TANDEM] = clamp(r[RPM_FF_TANDEM] + c_rpm_t, r[RPM_MIN], r[RPM_MAX]);
-    r[RPM_MAIN] = clamp(r[RPM_FF_MAIN] + c_rpm_m, r[RPM_MIN], r[RPM_MAX]);
+    r[RPM_TANDEM] = model_clamp(r[RPM_FF_TANDEM] + c_rpm_t, r[RPM_MIN], r[RPM_MAX]);
+    r[RPM_MAIN] = model_clamp(r[RPM_FF_MAIN] + c_rpm_m, r[RPM_MIN], r[RPM_MAX]);
     r[TILT_TANDEM] = tau_t + c_tilt_t;
     r[TILT_MAIN] = tau_m + c_tilt_m;
     return hold;
@@ -260,22 +258,15 @@ int model_exit_init(ModelData *m, char *msg, size_t n) {
     return status;
 }
 
-/* One integrator: I + e h, clamped so that |ki I| <= lim. */
-static double integrate(double integral, double e, double h, double ki, double lim) {
-    double next = integral + e * h;
-    if (ki > 0.0) next = clamp(next, -lim / ki, lim / ki);
-    return next;
-}
-
 int model_step(ModelData *m, double t, double h, char *msg, size_t n) {
     (void)t;
     double *r = m->r;
     int status = check_parameters(r, msg, n);
     if (status != MODEL_OK) return status;
     int hold = control(m);
-    if (!(hold & HOLD_Z)) r[I_Z] = integrate(r[I_Z], r[Z] - r[Z_SP], h, r[KI_Z], r[A_INT_MAX]);
+    if (!(hold & HOLD_Z)) r[I_Z] = model_integrate(r[I_Z], r[Z] - r[Z_SP], h, r[KI_Z], r[A_INT_MAX]);
     if (!(hold & HOLD_PITCH))
-        r[I_TH] = integrate(r[I_TH], r[PITCH_SP] - r[PITCH], h, r[KI_PITCH], r[ALPHA_INT_MAX]);
+        r[I_TH] = model_integrate(r[I_TH], r[PITCH_SP] - r[PITCH], h, r[KI_PITCH], r[ALPHA_INT_MAX]);
     r[C_RPM_MAIN] = lag(r[C_RPM_MAIN], r[RAW_RPM_MAIN], h, r[RPM_TAU]);
     r[C_RPM_TANDEM] = lag(r[C_RPM_TANDEM], r[RAW_RPM_TANDEM], h, r[RPM_TAU]);
     r[C_TILT_MAIN] = lag(r[C_TILT_MAIN], r[RAW_TILT_MAIN], h, r[TILT_TAU]);
