@@ -25,10 +25,12 @@
 # area x arm, at 15 m/s).
 #
 # Measured here (the full default run, 2026-12-18, 2-core AMD EPYC Zen 3, idle): status OK,
-# 1333 steps, 697 s wall (11.6 min; 0.52 s per step); transition_altitude_loss_m 0.60 (the
-# sink at 11-13 m/s, 2.5-3.6 s, before the speed builds up), transition_altitude_gain_m 0.05,
+# 1333 steps, 697 s wall (11.6 min; 0.52 s per step); transition_altitude_loss_m 0.60 (a sink
+# at 11-13.5 m/s, 2.5-3.6 s, until the altitude loop's tilts and integral make up the lift;
+# climbing back at the end), transition_altitude_gain_m 0.05,
 # transition_peak_pitch_excursion_deg 2.15 (pitch -4.24 ... +2.15 deg against the set point's
-# -4 ... 0), transition_end_speed_mps 13.4 (still accelerating: the cruise rpm from 4.0 s);
+# -4 ... 0), transition_end_speed_mps 13.4 (level from 3.3 s: the wings at CL ~1.3 drag more
+# than at the prescribed case's 15 m/s trim, for which the 600/450 rpm were set);
 # at the end main/CL 1.31, tandem/CL 0.94 (on 15 m/s), rotors CT 0.10 main, 0.08 tandem.
 #
 # Aero numerics: tiltwing_transition's reduced fidelity (7-element blades, 20-strip wings, 1
