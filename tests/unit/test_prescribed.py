@@ -276,6 +276,8 @@ def test_schedules_for_free_flight_publish_no_state_and_rename_the_feed_forward(
     ({"rpm": {"main": 900}, "publish_as": {"rpm.main": "rpm_ff"}}, "expected 'group/quantity'"),
     ({"rpm": {"a": 900, "b": 800}, "publish_as": {"rpm.a": "ctrl/x", "rpm.b": "ctrl/x"}},
      "two functions under one signal name"),
+    ({"rpm": {"a": 900, "b": 800}, "publish_as": {"rpm.a": "vehicle/rpm/b"}},
+     "two functions under one signal name"),
 ])
 def test_free_flight_schedule_errors(config, fragment):
     with pytest.raises(ValidationError, match=re.escape(fragment)):
