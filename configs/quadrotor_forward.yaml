@@ -2,19 +2,26 @@
 # in JSBSim free flight, rotor wakes in the VPM: the vehicle, the controllers, the multi-rate
 # loop and the aero numerics of quadrotor_hover_step.yaml (see there).
 #
-# Speed schedule (north): hover until 0.35 s, 0 -> 2.5 m/s over 0.5 s, held until 1.65 s,
-# 2.5 -> 5 m/s over 0.5 s, held until 3.15 s. The position set point x_sp is its exact integral
-# (a table every 0.05 s, linear between), the speed itself enters quad_position as the velocity
-# feed-forward vx_ff, so the velocity loop flies the speed and the position loop only trims the
-# lag. Altitude and the east position are held at the start point's.
+# Speed schedule (north): hover until 0.35 s, 0 -> 2.5 m/s over 0.5 s, held until 2.35 s,
+# 2.5 -> 5 m/s over 0.5 s, held until 4.35 s (1.5 s plateaus: with 0.8-1.0 s plateaus the
+# trims were not steady, the position loop still making up its lag). The position set point
+# x_sp is its exact integral (a table every 0.05 s, linear between), the speed itself enters
+# quad_position as the velocity feed-forward vx_ff, so the velocity loop flies the speed and the
+# position loop only trims the lag. Altitude and the east position are held at the start
+# point's.
 #
-# Figures (summary.json, the multirotor monitor's trim windows, each the last 0.3-0.4 s of a
+# Measured on these defaults (2026-12-18, 3266 s wall, two numba threads, the 2 cores shared
+# with another run): altitude within 8.4 cm; trim1 2.62 m/s at -4.7 deg, 102.7 W (steady);
+# at 5 m/s the velocity loop swings the pitch between -18.5 and +15 deg (period ~1 s), so
+# trim2 (5.24 m/s at +15.5 deg, 89.7 W) is not a trim (docs/multirotor.md "Status").
+#
+# Figures (summary.json, the multirotor monitor's trim windows, each the last 0.5 s of a
 # plateau): trim<k>_speed_mps, trim<k>_pitch_deg (the trim pitch, nose down negative),
 # trim<k>_power_W (the four rotors' shaft power), trim<k>_altitude_change_m; k = 0 hover,
 # 1 at 2.5 m/s, 2 at 5 m/s; hover_rpm vs hover_rpm_isolated as in hover_step.
 case: quadrotor_forward
 description: quadrotor accelerating to 5 m/s and holding altitude (FMU controllers, JSBSim, VPM rotor wakes)
-run: {name: quadrotor_forward, dt: 5.0e-4, t_end: 3.15}
+run: {name: quadrotor_forward, dt: 5.0e-4, t_end: 4.35}
 engine:
   # no rho: the engine takes JSBSim's atmo/rho (ISA at 20 m)
   vehicle: {include: vehicles/quadrotor.yaml}
@@ -47,20 +54,23 @@ plugins:
                    thrust_max: 24.0}
       inputs:
         x_sp: {function: {type: table,
-                      t: [0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55,
-                        0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95, 1, 1.05, 1.1, 1.15,
-                        1.2, 1.25, 1.3, 1.35, 1.4, 1.45, 1.5, 1.55, 1.6, 1.65, 1.7,
-                        1.75, 1.8, 1.85, 1.9, 1.95, 2, 2.05, 2.1, 2.15, 2.2, 2.25, 2.3,
-                        2.35, 2.4, 2.45, 2.5, 2.55, 2.6, 2.65, 2.7, 2.75, 2.8, 2.85,
-                        2.9, 2.95, 3, 3.05, 3.1, 3.15],
-                      values: [0, 0, 0, 0, 0, 0, 0, 0, 0.00625, 0.025, 0.05625, 0.1, 0.15625,
-                        0.225, 0.30625, 0.4, 0.50625, 0.625, 0.75, 0.875, 1, 1.125,
-                        1.25, 1.375, 1.5, 1.625, 1.75, 1.875, 2, 2.125, 2.25, 2.375,
-                        2.5, 2.625, 2.75625, 2.9, 3.05625, 3.225, 3.40625, 3.6, 3.80625,
-                        4.025, 4.25625, 4.5, 4.75, 5, 5.25, 5.5, 5.75, 6, 6.25, 6.5,
-                        6.75, 7, 7.25, 7.5, 7.75, 8, 8.25, 8.5, 8.75, 9, 9.25, 9.5]},
+                      t: [0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6,
+                        0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95, 1, 1.05, 1.1, 1.15, 1.2, 1.25,
+                        1.3, 1.35, 1.4, 1.45, 1.5, 1.55, 1.6, 1.65, 1.7, 1.75, 1.8, 1.85, 1.9,
+                        1.95, 2, 2.05, 2.1, 2.15, 2.2, 2.25, 2.3, 2.35, 2.4, 2.45, 2.5, 2.55,
+                        2.6, 2.65, 2.7, 2.75, 2.8, 2.85, 2.9, 2.95, 3, 3.05, 3.1, 3.15, 3.2,
+                        3.25, 3.3, 3.35, 3.4, 3.45, 3.5, 3.55, 3.6, 3.65, 3.7, 3.75, 3.8, 3.85,
+                        3.9, 3.95, 4, 4.05, 4.1, 4.15, 4.2, 4.25, 4.3, 4.35],
+                      values: [0, 0, 0, 0, 0, 0, 0, 0, 0.00625, 0.025, 0.05625, 0.1, 0.15625, 0.225,
+                        0.30625, 0.4, 0.50625, 0.625, 0.75, 0.875, 1, 1.125, 1.25, 1.375, 1.5,
+                        1.625, 1.75, 1.875, 2, 2.125, 2.25, 2.375, 2.5, 2.625, 2.75, 2.875, 3,
+                        3.125, 3.25, 3.375, 3.5, 3.625, 3.75, 3.875, 4, 4.125, 4.25, 4.375,
+                        4.50625, 4.65, 4.80625, 4.975, 5.15625, 5.35, 5.55625, 5.775, 6.00625,
+                        6.25, 6.5, 6.75, 7, 7.25, 7.5, 7.75, 8, 8.25, 8.5, 8.75, 9, 9.25, 9.5,
+                        9.75, 10, 10.25, 10.5, 10.75, 11, 11.25, 11.5, 11.75, 12, 12.25, 12.5,
+                        12.75, 13, 13.25, 13.5, 13.75]},
                signal: ctrl/x_sp, unit: m}
-        vx_ff: {function: {type: table, t: [0, 0.35, 0.85, 1.65, 2.15],
+        vx_ff: {function: {type: table, t: [0, 0.35, 0.85, 2.35, 2.85],
                            values: [0, 0, 2.5, 2.5, 5.0]}, signal: ctrl/vx_ff, unit: m/s}
         y_sp: {function: 0.0, signal: ctrl/y_sp, unit: m}
         z_sp: {function: 0.0, signal: ctrl/z_sp, unit: m}
@@ -134,5 +144,5 @@ plugins:
       rotors: [r1, r2, r3, r4]
       isolated_CT: 0.072            # Zawodny & Boyd (2016), DJI 9443 at 5400 rpm
       hover: {t0: 0.15, t1: 0.35}
-      trim: [{t0: 0.15, t1: 0.35}, {t0: 1.3, t1: 1.65}, {t0: 2.75, t1: 3.15}]
+      trim: [{t0: 0.15, t1: 0.35}, {t0: 1.85, t1: 2.35}, {t0: 3.85, t1: 4.35}]
   vtk: {use: vtk, config: {every: 400}}     # particles and blades for ParaView every 0.2 s

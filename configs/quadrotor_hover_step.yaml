@@ -36,7 +36,7 @@
 # overshoot, settling time, steady-state error [m] (alt = climb: alt_steady_state_error_m).
 case: quadrotor_hover_step
 description: quadrotor under FMU controllers in JSBSim free flight, VPM rotor wakes (climb + lateral step)
-run: {name: quadrotor_hover_step, dt: 5.0e-4, t_end: 3.35}
+run: {name: quadrotor_hover_step, dt: 5.0e-4, t_end: 3.85}
 engine:
   # no rho: the engine takes JSBSim's atmo/rho (ISA at 20 m)
   vehicle: {include: vehicles/quadrotor.yaml}
@@ -145,5 +145,5 @@ plugins:
       hover: {t0: 0.15, t1: 0.35}
       steps:
         alt: {setpoint: ctrl/z_sp, axis: 2, sign: -1, t_step: 0.35, t_end: 1.85}
-        lateral: {setpoint: ctrl/y_sp, axis: 1, t_step: 1.85, t_end: 3.35}
+        lateral: {setpoint: ctrl/y_sp, axis: 1, t_step: 1.85, t_end: 3.85}
   vtk: {use: vtk, config: {every: 400}}     # particles and blades for ParaView every 0.2 s
