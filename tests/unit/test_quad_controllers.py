@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from fmu_helpers import second_order
 from fmu_helpers import start as start_fmu
 
 from vortexhub.adapters.fmi import FMU, read_model_info
@@ -31,15 +32,6 @@ G = 9.80665
 def quad(shipped_fmu):
     """The four FMUs, FMI 2 and 3, keyed ``(name, version)``; skipped without a compiler."""
     return {(n, v): shipped_fmu(n, v) for n in NAMES for v in VERSIONS}
-
-
-def _second_order(t, wn, zeta):
-    """Unit step response of y'' + 2 zeta wn y' + wn^2 y = wn^2 (underdamped) and its slope."""
-    wd = wn * math.sqrt(1.0 - zeta**2)
-    decay = np.exp(-zeta * wn * t)
-    y = 1.0 - decay * (np.cos(wd * t) + zeta / math.sqrt(1.0 - zeta**2) * np.sin(wd * t))
-    dy = decay * wn / math.sqrt(1.0 - zeta**2) * np.sin(wd * t)
-    return y, dy
 
 
 def _allocation(arm=0.225, angle=math.pi / 4, k_t=8.13e-8, k_q=1.1e-9, dirs=(1, 1, -1, -1)):
@@ -201,7 +193,7 @@ def test_attitude_steps_match_the_second_order_response(quad, version):
         err = []
         for k, axis in enumerate(("roll", "pitch", "yaw")):
             kp, kd = ATT[f"kp_{axis}"], ATT[f"kd_{axis}"]
-            y, dy = _second_order(t, math.sqrt(kp), kd / (2 * math.sqrt(kp)))
+            y, dy = second_order(t, math.sqrt(kp), kd / (2 * math.sqrt(kp)))
             e = np.max(np.abs(theta[:, k] - (start[k] + steps[k] * y)))
             assert e <= 0.75 * h * np.max(np.abs(steps[k] * dy)), (axis, h)
             err.append(e)
@@ -258,7 +250,7 @@ def test_altitude_step_matches_the_second_order_response(quad, version):
     errors = []
     for h in (1e-3, 5e-4):
         t, z, thrust = _altitude_loop(quad["quad_position", version], h, 4.0, params, 1.2)
-        y, dy = _second_order(t, 2.0, 0.7)
+        y, dy = second_order(t, 2.0, 0.7)
         errors.append(np.max(np.abs(z + y)))
         assert errors[-1] <= 0.75 * h * np.max(np.abs(dy))
         assert thrust[0] == pytest.approx(1.2 * (G + 4.0), rel=1e-12)   # m (g + kp_z * 1 m)

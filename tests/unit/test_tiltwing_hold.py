@@ -18,6 +18,7 @@ import math
 
 import numpy as np
 import pytest
+from fmu_helpers import second_order
 from fmu_helpers import start as start_fmu
 
 from vortexhub.adapters.fmi import FMU, read_model_info
@@ -225,15 +226,6 @@ def _hover_loop(path, h, t_end, params, plant_mass=MASS, z_sp=0.0, pitch_sp=0.0)
     return np.arange(len(zs)) * h, np.array(zs), np.array(thetas)
 
 
-def _second_order(t, wn, zeta):
-    """Unit step response of y'' + 2 zeta wn y' + wn^2 y = wn^2 (underdamped) and its slope."""
-    wd = wn * math.sqrt(1.0 - zeta**2)
-    decay = np.exp(-zeta * wn * t)
-    y = 1.0 - decay * (np.cos(wd * t) + zeta / math.sqrt(1.0 - zeta**2) * np.sin(wd * t))
-    dy = decay * wn / math.sqrt(1.0 - zeta**2) * np.sin(wd * t)
-    return y, dy
-
-
 @pytest.mark.parametrize("version", VERSIONS)
 def test_hover_steps_match_the_second_order_responses(hold, version):
     # Altitude: kp 4, kd 3.6 -> omega_n 2 rad/s, zeta 0.9 (a 1 m climb, z_sp = -1 m NED);
@@ -243,8 +235,8 @@ def test_hover_steps_match_the_second_order_responses(hold, version):
     errors = []
     for h in (2e-3, 1e-3):
         t, z, theta = _hover_loop(hold[version], h, 4.0, params, z_sp=-1.0, pitch_sp=0.05)
-        y, dy = _second_order(t, 2.0, 0.9)
-        yp, dyp = _second_order(t, 4.0, 0.8)
+        y, dy = second_order(t, 2.0, 0.9)
+        yp, dyp = second_order(t, 4.0, 0.8)
         errors.append((np.max(np.abs(z + y)), np.max(np.abs(theta - 0.05 * yp))))
         assert errors[-1][0] <= 0.75 * h * np.max(np.abs(dy))
         assert errors[-1][1] <= 0.75 * h * 0.05 * np.max(np.abs(dyp))
