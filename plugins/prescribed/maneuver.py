@@ -222,8 +222,7 @@ class PrescribedConfig(StrictModel):
                                  "'group/quantity'")
             if name in _RESERVED or name in self.signals:
                 raise ValueError(f"publish_as.{key}: {name!r} is published otherwise")
-        names = [self.publish_as.get(k, f"vehicle/{k.replace('.', '/')}")
-                 for k in sorted(keys) if "." in k or k in self.publish_as]
+        names = [self.signal_name(k) for k in sorted(keys) if "." in k or k in self.publish_as]
         if len(set(names)) != len(names):
             raise ValueError("publish_as: two functions under one signal name")
         if not self.state:
