@@ -6,8 +6,10 @@
  *   a_z   = kp_z e_z + model_clamp(ki_z I_z, +-a_int_max) + kd_z (vz_ff - vz)  (down accel. [m/s2])
  *   d     = g - a_z                                                   (thrust / m, vertical part)
  * Horizontal cascade: v_sp = kp_xy (p_sp - p) + v_ff, |v_sp| <= v_xy_max
- *   a_h   = kp_vxy (v_sp - v) + model_clamp(ki_vxy I_v, +-a_int_max) - kd_vxy dv/dt
- *   (dv/dt the backward difference of the measured velocity over the last step, 0 at first)
+ *   a_h   = kp_vxy (v_sp - v) + model_clamp(ki_vxy I_v, +-a_int_max) - kd_vxy dv/dt + a_ff
+ *   (dv/dt the backward difference of the measured velocity over the last step, 0 at first;
+ *   a_ff = (ax_ff, ay_ff) the set point's own acceleration, so that a ramp in v_ff needs no
+ *   velocity error to follow and the position does not fall behind)
  * Heading frame (rotated by yaw_sp): a_f = cos(psi) a_N + sin(psi) a_E,
  *                                    a_r = -sin(psi) a_N + cos(psi) a_E
  * Tilt limit: |a_h| <= d_c tan(tilt_max) with d_c = max(d, 0.1 g) (direction kept).
@@ -31,10 +33,12 @@ enum { TIME = 0, X_SP = 1, Y_SP = 2, Z_SP = 3, X = 4, Y = 5, Z = 6, VX = 7, VY =
        THRUST_MAX = 29, A_INT_MAX = 30, VX_FF = 31, VY_FF = 32, VZ_FF = 33, Z_INT_ZONE = 34,
        XY_INT_ZONE = 35,
        /* internal states */
-       I_Z = 36, I_N = 37, I_E = 38, VX_PREV = 39, VY_PREV = 40, H_PREV = 41 };
+       I_Z = 36, I_N = 37, I_E = 38, VX_PREV = 39, VY_PREV = 40, H_PREV = 41,
+       /* inputs added after the internal states (value references kept stable) */
+       AX_FF = 42, AY_FF = 43 };
 enum { N_STEPS = 0, HAS_PREV = 1 };
 
-const int MODEL_NR = 42, MODEL_NI = 2, MODEL_NB = 0;
+const int MODEL_NR = 44, MODEL_NI = 2, MODEL_NB = 0;
 
 void model_defaults(ModelData *m) {
     memset(m, 0, sizeof(*m));
@@ -122,8 +126,10 @@ static Law control(ModelData *m) {
         dvn = (r[VX] - r[VX_PREV]) / r[H_PREV];
         dve = (r[VY] - r[VY_PREV]) / r[H_PREV];
     }
-    double a_n = r[KP_VXY] * w.e_vn + model_clamp(r[KI_VXY] * r[I_N], -lim, lim) - r[KD_VXY] * dvn;
-    double a_e = r[KP_VXY] * w.e_ve + model_clamp(r[KI_VXY] * r[I_E], -lim, lim) - r[KD_VXY] * dve;
+    double a_n = r[KP_VXY] * w.e_vn + model_clamp(r[KI_VXY] * r[I_N], -lim, lim) - r[KD_VXY] * dvn
+                 + r[AX_FF];
+    double a_e = r[KP_VXY] * w.e_ve + model_clamp(r[KI_VXY] * r[I_E], -lim, lim) - r[KD_VXY] * dve
+                 + r[AY_FF];
     /* heading frame, tilt limit */
     double c = cos(r[YAW_SP]), s = sin(r[YAW_SP]);
     double a_f = c * a_n + s * a_e, a_r = -s * a_n + c * a_e;

@@ -62,12 +62,14 @@
     <!-- 34 --><ScalarVariable name="z_int_zone" valueReference="34" causality="parameter" variability="tunable" initial="exact" description="the altitude integral runs only while |z_sp - z| is within this band (integral separation)"><Real unit="m" start="0.3"/></ScalarVariable>
     <!-- 35 --><ScalarVariable name="xy_int_zone" valueReference="35" causality="parameter" variability="tunable" initial="exact" description="the velocity integrals run only while the horizontal position error is within this band"><Real unit="m" start="0.3"/></ScalarVariable>
     <!-- 36 --><ScalarVariable name="n_steps" valueReference="100" causality="output" variability="discrete" initial="calculated" description="number of completed steps"><Integer/></ScalarVariable>
+    <!-- 37 --><ScalarVariable name="ax_ff" valueReference="42" causality="input" variability="continuous" description="acceleration feed-forward, north (the set point's own acceleration, added to the velocity loop's)"><Real unit="m/s2" start="0"/></ScalarVariable>
+    <!-- 38 --><ScalarVariable name="ay_ff" valueReference="43" causality="input" variability="continuous" description="acceleration feed-forward, east"><Real unit="m/s2" start="0"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="11" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 33"/>
-      <Unknown index="12" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 33"/>
-      <Unknown index="13" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 33"/>
+      <Unknown index="11" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 33 37 38"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 33 37 38"/>
+      <Unknown index="13" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 33 37 38"/>
       <Unknown index="14" dependencies="10"/>
       <Unknown index="15" dependencies="1 2 4 5 31 32"/>
       <Unknown index="16" dependencies="1 2 4 5 31 32"/>

@@ -62,11 +62,13 @@
     <Float64 name="z_int_zone" valueReference="34" causality="parameter" variability="tunable" start="0.3" unit="m" description="the altitude integral runs only while |z_sp - z| is within this band (integral separation)"/>
     <Float64 name="xy_int_zone" valueReference="35" causality="parameter" variability="tunable" start="0.3" unit="m" description="the velocity integrals run only while the horizontal position error is within this band"/>
     <Int32 name="n_steps" valueReference="100" causality="output" variability="discrete" initial="calculated" description="number of completed steps"/>
+    <Float64 name="ax_ff" valueReference="42" causality="input" variability="continuous" start="0" unit="m/s2" description="acceleration feed-forward, north (the set point's own acceleration, added to the velocity loop's)"/>
+    <Float64 name="ay_ff" valueReference="43" causality="input" variability="continuous" start="0" unit="m/s2" description="acceleration feed-forward, east"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="11" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 33"/>
-    <Output valueReference="12" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 33"/>
-    <Output valueReference="13" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 33"/>
+    <Output valueReference="11" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 33 42 43"/>
+    <Output valueReference="12" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 33 42 43"/>
+    <Output valueReference="13" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 33 42 43"/>
     <Output valueReference="14" dependencies="10"/>
     <Output valueReference="15" dependencies="1 2 4 5 31 32"/>
     <Output valueReference="16" dependencies="1 2 4 5 31 32"/>
