@@ -72,6 +72,11 @@ plugins:
                signal: ctrl/x_sp, unit: m}
         vx_ff: {function: {type: table, t: [0, 0.35, 0.85, 2.35, 2.85],
                            values: [0, 0, 2.5, 2.5, 5.0]}, signal: ctrl/vx_ff, unit: m/s}
+        # the speed ramps' own acceleration (5 m/s^2; each edge one step of run.dt wide)
+        ax_ff: {function: {type: table, t: [0, 0.35, 0.3505, 0.85, 0.8505, 2.35, 2.3505, 2.85,
+                                            2.8505],
+                           values: [0, 0, 5.0, 5.0, 0, 0, 5.0, 5.0, 0]},
+                signal: ctrl/ax_ff, unit: m/s2}
         y_sp: {function: 0.0, signal: ctrl/y_sp, unit: m}
         z_sp: {function: 0.0, signal: ctrl/z_sp, unit: m}
         yaw_sp: {function: 0.0}
@@ -92,9 +97,15 @@ plugins:
       fmu: quad_attitude
       fmi_version: 2
       step: 0.0005                  # [s] = run.dt (the FMU's default 0.01 s is informative)
-      # omega_n 15 rad/s, zeta 0.7 on roll and pitch (3x the velocity loop)
-      parameters: {Ixx: 0.01248, Iyy: 0.01248, Izz: 0.02382, kp_roll: 225.0, ki_roll: 20.0,
-                   kd_roll: 21.0, kp_pitch: 225.0, ki_pitch: 20.0, kd_pitch: 21.0}
+      # Roll and pitch: the PID's poles at (s + a)(s^2 + 2 zeta omega_n s + omega_n^2) with
+      # omega_n 18 rad/s, zeta 0.7, a 3 1/s: kp = omega_n^2 + 2 zeta omega_n a, ki = a omega_n^2,
+      # kd = 2 zeta omega_n + a. In forward flight the front rotors gain thrust and the rear ones
+      # lose it (CT 0.086 / 0.063 at 2.6 m/s against 0.072 in hover), a nose-up moment of about
+      # 0.2 N m per m/s that the integral carries: int_max 150 rad/s^2 (1.9 N m), torque limit
+      # 2 N m (about what the rotors give between rpm_min and rpm_max at hover thrust).
+      parameters: {Ixx: 0.01248, Iyy: 0.01248, Izz: 0.02382, kp_roll: 400.0, ki_roll: 972.0,
+                   kd_roll: 28.2, kp_pitch: 400.0, ki_pitch: 972.0, kd_pitch: 28.2,
+                   int_max: 150.0, tau_max_x: 2.0, tau_max_y: 2.0}
       inputs:
         roll_sp: {signal: ctrl/euler_sp, index: 0, shape: [3]}
         pitch_sp: {signal: ctrl/euler_sp, index: 1, shape: [3]}
