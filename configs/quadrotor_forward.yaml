@@ -10,10 +10,14 @@
 # position loop only trims the lag. Altitude and the east position are held at the start
 # point's.
 #
-# Measured on these defaults (2026-12-18, 3266 s wall, two numba threads, the 2 cores shared
-# with another run): altitude within 8.4 cm; trim1 2.62 m/s at -4.7 deg, 102.7 W (steady);
-# at 5 m/s the velocity loop swings the pitch between -18.5 and +15 deg (period ~1 s), so
-# trim2 (5.24 m/s at +15.5 deg, 89.7 W) is not a trim (docs/multirotor.md "Status").
+# The ramps' acceleration enters as ax_ff (the position does not fall behind), and the attitude
+# loop's integral carries the rotors' nose-up moment in forward flight (see the att block).
+#
+# Measured on these defaults (2026-12-18, 2670 s wall, two numba threads, the 2 cores shared
+# with another run for most of it): altitude within 7 cm; trim1 2.52 m/s at -0.7 deg, 103.5 W;
+# trim2 5.06 m/s at -3.0 deg, 97.7 W; hover 91.8 W (docs/multirotor.md "Status"). With the
+# hover gains (int_max 5) the pitch lagged its set point by 10-20 deg at speed and the 5 m/s
+# plateau swung +-15-18 deg.
 #
 # Figures (summary.json, the multirotor monitor's trim windows, each the last 0.5 s of a
 # plateau): trim<k>_speed_mps, trim<k>_pitch_deg (the trim pitch, nose down negative),
