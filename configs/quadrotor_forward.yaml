@@ -104,8 +104,8 @@ plugins:
       # Roll and pitch: the PID's poles at (s + a)(s^2 + 2 zeta omega_n s + omega_n^2) with
       # omega_n 18 rad/s, zeta 0.7, a 3 1/s: kp = omega_n^2 + 2 zeta omega_n a, ki = a omega_n^2,
       # kd = 2 zeta omega_n + a. In forward flight the front rotors gain thrust and the rear ones
-      # lose it (CT 0.086 / 0.063 at 2.6 m/s against 0.072 in hover), a nose-up moment of about
-      # 0.2 N m per m/s that the integral carries: int_max 150 rad/s^2 (1.9 N m), torque limit
+      # lose it (CT 0.086 / 0.063 at 2.6 m/s against 0.072 in hover), a nose-up moment of
+      # 0.2-0.25 N m per m/s that the integral carries: int_max 150 rad/s^2 (1.9 N m), torque limit
       # 2 N m (about what the rotors give between rpm_min and rpm_max at hover thrust).
       parameters: {Ixx: 0.01248, Iyy: 0.01248, Izz: 0.02382, kp_roll: 400.0, ki_roll: 972.0,
                    kd_roll: 28.2, kp_pitch: 400.0, ki_pitch: 972.0, kd_pitch: 28.2,
