@@ -88,6 +88,20 @@ class _Terminated(BaseException):  # noqa: N818 - like KeyboardInterrupt, not an
     """Raised by the SIGTERM handler: unwinds the tick loop as Ctrl-C does."""
 
 
+def _in_the_jit_compiler(frame) -> bool:
+    """Whether ``frame`` (where a signal landed) or a caller of it is in llvmlite or numba's
+    compiler (``numba.core``): a numba compile or cache load, whose LLVM callbacks (ctypes)
+    must not be unwound by an exception (ctypes swallows it, and LLVM goes on with what the
+    callback did not return: the likely way a SIGTERM'd CI run once ended in a segfault,
+    -11, instead of 143)."""
+    while frame is not None:
+        top, _, rest = frame.f_globals.get("__name__", "").partition(".")
+        if top == "llvmlite" or (top == "numba" and rest.partition(".")[0] == "core"):
+            return True
+        frame = frame.f_back
+    return False
+
+
 def build_bus(scenario: Scenario, run_dir: Path | None = None) -> Bus:
     """Instantiate the scenario's plugins and build (wire and check) the bus.
 
@@ -316,7 +330,9 @@ class Simulation:
         """SIGINT and SIGTERM until :meth:`finish` is done. Each interrupts the bus first (the
         run stops after the call in progress, with the signal's reason, whatever happens to
         the exception below); inside a participant's call it then raises
-        (``KeyboardInterrupt``, :class:`_Terminated`: a hung plugin is stopped there); anywhere
+        (``KeyboardInterrupt``, :class:`_Terminated`: a hung plugin is stopped there), unless
+        the call is in numba's compiler or llvmlite (:func:`_in_the_jit_compiler`: the run
+        stops when that call returns); anywhere
         else (the logger writing a chunk, the bus between calls) the run stops after the tick,
         so that no file is left torn. Once the run has ended (completed, failed) or
         :meth:`finish` has begun, a signal changes nothing."""
@@ -336,6 +352,8 @@ class Simulation:
             if where is not None and self.bus.specs[where[0]].role.value == "participant":
                 plugin, method, tick = where
                 self.bus.messages[plugin] = f"{reason} while in {method} at tick {tick}"
+                if _in_the_jit_compiler(frame):
+                    return  # the run stops after this call (the bus is interrupted)
                 raise _Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
 
         self._old_handlers = {s: signal.signal(s, handler)

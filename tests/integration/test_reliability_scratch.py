@@ -18,10 +18,12 @@ turned it into its own error, or swallowed it in a ctypes callback): the ``sit``
 the SIGTERM to its own process from inside one of its calls (setup, initialize, the outputs
 and the step of tick 0, the step of tick 5, finalize), so it lands there every time, and
 either lets the exception through, turns it into a ``RuntimeError`` (as a library may), or
-runs inside a ctypes callback called from C (``qsort``), where an exception is swallowed.
+runs inside a ctypes callback called from C (``qsort``), where an exception is swallowed, or
+runs inside a function whose module is named as llvmlite's, where the handler must not raise
+(numba's compiles run there; their LLVM callbacks must not be unwound), so that call returns.
 References (exact): exit code 143, reason ``terminated by SIGTERM``, the plugin's message
-naming method and tick, no ``.tmp``; in finalize the run had already completed: exit 0,
-reason ``completed`` (the signal changes nothing there).
+naming method and tick, no ``.tmp``, the "compiler" call's end reached; in finalize the run
+had already completed: exit 0, reason ``completed`` (the signal changes nothing there).
 """
 
 from __future__ import annotations
@@ -79,7 +81,13 @@ from vortexhub.core.bus import Plugin, PluginSpec, Signal
 
 class SitConfig(BaseModel):
     phase: str = ""  # setup, initialize, outputs0, step0, step5, finalize
-    mode: str = "raises"  # raises, wrapped, callback
+    mode: str = "raises"  # raises, wrapped, callback, compiler
+    mark: str = ""  # compiler: the file written once the call in the "compiler" returned
+
+
+# a function whose module is named as llvmlite's (where numba's compiles run)
+COMPILER = {"__name__": "llvmlite.binding.scratch"}
+exec("def in_the_compiler(fn):\\n    fn()\\n", COMPILER)
 
 
 def sigterm_self():
@@ -127,8 +135,12 @@ class Sit(Plugin):
                 sigterm_self()
             except BaseException as exc:
                 raise RuntimeError("a library's own error") from exc
-        else:
+        elif self.config.mode == "callback":
             in_a_ctypes_callback(sigterm_self)
+        else:  # the handler must not raise in there: the call returns, then the run stops
+            COMPILER["in_the_compiler"](sigterm_self)
+            with open(self.config.mark, "a") as f:
+                f.write(phase)
 
     def setup(self, ctx):
         self._signal_in("setup")
@@ -153,17 +165,18 @@ PHASES = {"setup": ("setup", -1), "initialize": ("initialize", -1),
 
 
 @pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning")  # callback
-@pytest.mark.parametrize("mode", ["raises", "wrapped", "callback"])
+@pytest.mark.parametrize("mode", ["raises", "wrapped", "callback", "compiler"])
 @pytest.mark.parametrize("phase", [*PHASES, "finalize"])
 def test_a_sigterm_ends_the_run_as_terminated_in_whatever_call_it_lands(tmp_path, phase, mode):
     (tmp_path / "scratch_sit.py").write_text(SIT)
-    path = tmp_path / "sit.yaml"
+    path, mark = tmp_path / "sit.yaml", tmp_path / "compiler_call_returned"
     path.write_text(dedent(f"""\
         case: scratch_sit
         run: {{name: scratch_sit, dt: 0.01, steps: 8}}
         plugins:
 {struct_fmu("sit/F")}
-          sit: {{use: "scratch_sit:Sit", config: {{phase: {phase}, mode: {mode}}}}}
+          sit: {{use: "scratch_sit:Sit", config: {{phase: {phase}, mode: {mode},
+                                                 mark: "{mark}"}}}}
         """))
     out = tmp_path / "run"
     before = signal.getsignal(signal.SIGTERM)
@@ -171,6 +184,8 @@ def test_a_sigterm_ends_the_run_as_terminated_in_whatever_call_it_lands(tmp_path
     assert signal.getsignal(signal.SIGTERM) is before  # this process's handler is back
     summary = json.loads((out / "summary.json").read_text())
     assert not (out / ".tmp").exists()
+    if mode == "compiler":  # no exception landed in the "compiler": its call returned
+        assert mark.read_text() == phase
     if phase == "finalize":  # the run had completed: its end is decided
         assert (result.exit_code, summary["status"], summary["reason"]) == (0, "OK",
                                                                               "completed")
