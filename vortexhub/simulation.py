@@ -332,12 +332,14 @@ class Simulation:
         the exception below); inside a participant's call it then raises
         (``KeyboardInterrupt``, :class:`_Terminated`: a hung plugin is stopped there), unless
         the call is in numba's compiler or llvmlite (:func:`_in_the_jit_compiler`: the run
-        stops when that call returns); anywhere
+        stops when that call returns; a second signal there raises); anywhere
         else (the logger writing a chunk, the bus between calls) the run stops after the tick,
         so that no file is left torn. Once the run has ended (completed, failed) or
         :meth:`finish` has begun, a signal changes nothing."""
         if threading.current_thread() is not threading.main_thread():
             return
+
+        deferred: list[int] = []  # the signal not raised in numba's compiler, if one was
 
         def handler(signum, frame):
             reason = SIGTERM_REASON if signum == signal.SIGTERM else "interrupted"
@@ -352,7 +354,8 @@ class Simulation:
             if where is not None and self.bus.specs[where[0]].role.value == "participant":
                 plugin, method, tick = where
                 self.bus.messages[plugin] = f"{reason} while in {method} at tick {tick}"
-                if _in_the_jit_compiler(frame):
+                if _in_the_jit_compiler(frame) and not deferred:
+                    deferred.append(signum)  # a second signal there raises (a user insists)
                     return  # the run stops after this call (the bus is interrupted)
                 raise _Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
 

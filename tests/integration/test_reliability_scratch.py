@@ -20,7 +20,8 @@ and the step of tick 0, the step of tick 5, finalize), so it lands there every t
 either lets the exception through, turns it into a ``RuntimeError`` (as a library may), or
 runs inside a ctypes callback called from C (``qsort``), where an exception is swallowed, or
 runs inside a function whose module is named as llvmlite's, where the handler must not raise
-(numba's compiles run there; their LLVM callbacks must not be unwound), so that call returns.
+(numba's compiles run there; their LLVM callbacks must not be unwound), so that call returns
+(unless a second signal comes there: that one raises).
 References (exact): exit code 143, reason ``terminated by SIGTERM``, the plugin's message
 naming method and tick, no ``.tmp``, the "compiler" call's end reached; in finalize the run
 had already completed: exit 0, reason ``completed`` (the signal changes nothing there).
@@ -81,7 +82,7 @@ from vortexhub.core.bus import Plugin, PluginSpec, Signal
 
 class SitConfig(BaseModel):
     phase: str = ""  # setup, initialize, outputs0, step0, step5, finalize
-    mode: str = "raises"  # raises, wrapped, callback, compiler
+    mode: str = "raises"  # raises, wrapped, callback, compiler, compiler_twice
     mark: str = ""  # compiler: the file written once the call in the "compiler" returned
 
 
@@ -137,8 +138,10 @@ class Sit(Plugin):
                 raise RuntimeError("a library's own error") from exc
         elif self.config.mode == "callback":
             in_a_ctypes_callback(sigterm_self)
-        else:  # the handler must not raise in there: the call returns, then the run stops
-            COMPILER["in_the_compiler"](sigterm_self)
+        else:  # the handler must not raise in there: the call returns, then the run stops;
+            # a second signal there raises (compiler_twice: the call does not return)
+            twice = self.config.mode == "compiler_twice"
+            COMPILER["in_the_compiler"](lambda: [sigterm_self() for _ in range(1 + twice)])
             with open(self.config.mark, "a") as f:
                 f.write(phase)
 
@@ -165,7 +168,8 @@ PHASES = {"setup": ("setup", -1), "initialize": ("initialize", -1),
 
 
 @pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning")  # callback
-@pytest.mark.parametrize("mode", ["raises", "wrapped", "callback", "compiler"])
+@pytest.mark.parametrize("mode", ["raises", "wrapped", "callback", "compiler",
+                                  "compiler_twice"])
 @pytest.mark.parametrize("phase", [*PHASES, "finalize"])
 def test_a_sigterm_ends_the_run_as_terminated_in_whatever_call_it_lands(tmp_path, phase, mode):
     (tmp_path / "scratch_sit.py").write_text(SIT)
@@ -186,6 +190,8 @@ def test_a_sigterm_ends_the_run_as_terminated_in_whatever_call_it_lands(tmp_path
     assert not (out / ".tmp").exists()
     if mode == "compiler":  # no exception landed in the "compiler": its call returned
         assert mark.read_text() == phase
+    if mode == "compiler_twice" and phase != "finalize":  # the second signal raised there
+        assert not mark.exists()
     if phase == "finalize":  # the run had completed: its end is decided
         assert (result.exit_code, summary["status"], summary["reason"]) == (0, "OK",
                                                                               "completed")
