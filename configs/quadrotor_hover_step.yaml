@@ -27,7 +27,8 @@
 # Known limit (docs/multirotor.md "Status"): after ~13 revolutions the four wakes develop a
 # front/rear thrust split (each rotor's thrust varies by 14-37 % std/mean in the closed loop);
 # the loop holds against it (measured on these defaults: alt_steady_state_error_m 0.008,
-# lateral_steady_state_error_m 0.072 at 3.85 s; 67 min wall on one thread, the cores shared). engine.vpm.sfs.model=dynamic damps the split ~4x for ~2x cost.
+# lateral_steady_state_error_m 0.072 at 3.85 s; 67 min wall on one thread, the cores shared).
+# engine.vpm.sfs.model=dynamic damps the split ~4x for ~2x cost.
 # Higher fidelity: --set plugins.aero.period=1 (20 steps per revolution) with
 # engine.wake.sigma=0.0175 and engine.vpm.integrator=rk3 (about 8x the cost).
 #

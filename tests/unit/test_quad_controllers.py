@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from fmu_helpers import second_order
+from fmu_helpers import attitude_loop, second_order
 from fmu_helpers import start as start_fmu
 
 from vortexhub.adapters.fmi import FMU, read_model_info
@@ -153,25 +153,6 @@ def test_mixer_refuses_a_singular_allocation(quad, version):
 # ------------------------------------------------------------------ attitude loop
 
 
-def _attitude_loop(path, h, t_end, start, setpoint, params, disturbance=(0.0, 0.0, 0.0)):
-    """I theta'' = tau + d per axis (decoupled, exact with tau held); returns t and angles."""
-    inertia = np.array([params["Ixx"], params["Iyy"], params["Izz"]])
-    theta, omega = np.array(start, float), np.zeros(3)
-    rows = [theta.copy()]
-    with FMU(path, "att") as fmu:
-        start_fmu(fmu, params)
-        fmu.set_real(["roll_sp", "pitch_sp", "yaw_sp"], list(setpoint))
-        for k in range(round(t_end / h)):
-            fmu.set_real(["roll", "pitch", "yaw", "p", "q", "r"], [*theta, *omega])
-            alpha = (np.array(fmu.get_real(["tau_x", "tau_y", "tau_z"])) + disturbance) / inertia
-            theta = theta + omega * h + 0.5 * alpha * h * h
-            omega = omega + alpha * h
-            fmu.do_step(k * h, h)
-            rows.append(theta.copy())
-        fmu.terminate()
-    return np.arange(len(rows)) * h, np.array(rows)
-
-
 ATT = {"Ixx": 0.0114, "Iyy": 0.02, "Izz": 0.0208, "kp_roll": 100.0, "kd_roll": 14.0,
        "kp_pitch": 64.0, "kd_pitch": 8.0, "kp_yaw": 16.0, "kd_yaw": 4.0, "ki_roll": 0.0,
        "ki_pitch": 0.0, "ki_yaw": 0.0, "tau_max_x": 100.0, "tau_max_y": 100.0,
@@ -189,7 +170,7 @@ def test_attitude_steps_match_the_second_order_response(quad, version):
     setpoint = (0.1, -0.05, math.pi - 0.05)
     errors = []
     for h in (1e-3, 5e-4):
-        t, theta = _attitude_loop(quad["quad_attitude", version], h, 2.0, start, setpoint, ATT)
+        t, theta, _ = attitude_loop(quad["quad_attitude", version], h, 2.0, start, setpoint, ATT)
         err = []
         for k, axis in enumerate(("roll", "pitch", "yaw")):
             kp, kd = ATT[f"kp_{axis}"], ATT[f"kd_{axis}"]
@@ -207,7 +188,7 @@ def test_attitude_integral_removes_a_constant_disturbance_and_limits_hold(quad, 
     # 12 s, the slowest closed-loop pole (roots of s^3 + kd s^2 + kp s + ki) being -1.06 /s.
     params = {**ATT, "ki_roll": 100.0, "ki_pitch": 60.0, "kd_yaw": 8.0, "ki_yaw": 20.0,
               "int_max": 50.0}
-    _, theta = _attitude_loop(quad["quad_attitude", version], 1e-3, 12.0, (0, 0, 0),
+    _, theta, _ = attitude_loop(quad["quad_attitude", version], 1e-3, 12.0, (0, 0, 0),
                               (0.1, -0.05, 0.2), params, disturbance=(0.05, -0.05, 0.01))
     np.testing.assert_allclose(theta[-1], [0.1, -0.05, 0.2], atol=1e-6)
     with FMU(quad["quad_attitude", version], "att") as fmu:

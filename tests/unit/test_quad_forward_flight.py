@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from fmu_helpers import attitude_loop
 from fmu_helpers import start as start_fmu
 
 from vortexhub.adapters.fmi import FMU
@@ -91,22 +92,11 @@ def test_acceleration_feed_forward_removes_the_ramp_lag(shipped_fmu):
 
 
 def _pitch_loop(path, params, pitch_sp, d, h=5e-4, t_end=4.0):
-    """Iyy theta'' = tau_y + d, exact with tau_y held over the step; returns theta, tau_y."""
-    theta = q = 0.0
-    thetas, taus = [], []
-    with FMU(path, "att") as fmu:
-        start_fmu(fmu, params)
-        fmu.set_real(["pitch_sp"], [pitch_sp])
-        for k in range(round(t_end / h)):
-            fmu.set_real(["pitch", "q"], [theta, q])
-            tau = fmu.get_real(["tau_y"])[0]
-            alpha = (tau + d) / params["Iyy"]
-            theta, q = theta + q * h + 0.5 * alpha * h * h, q + alpha * h
-            fmu.do_step(k * h, h)
-            thetas.append(theta)
-            taus.append(tau)
-        fmu.terminate()
-    return np.array(thetas), np.array(taus)
+    """The pitch axis of ``attitude_loop`` from level, under a disturbance d [N m]: the pitch
+    [rad] and the pitch torque [N m] after each step."""
+    _, theta, tau = attitude_loop(path, h, t_end, (0.0, 0.0, 0.0), (0.0, pitch_sp, 0.0), params,
+                                  disturbance=(0.0, d, 0.0))
+    return theta[1:, 1], tau[:, 1]
 
 
 def test_pitch_gains_place_the_stated_poles(att_params):
