@@ -6,7 +6,9 @@ Runs the scenario (default: the packaged ``swept_wing``, 40 steps) once per vari
 VPM's numerics and prints, for each, the lift ``CL`` (the aero monitor's mean over the last
 10 % of the steps), its difference from the reference variant, the wall and process CPU time
 and the particle count. The reference is the most accurate variant here: RK3, relaxation every
-step, the direct O(N²) sum (no fast-evaluator error) at the scenario's step. Issue 20's rule:
+step with ∇u evaluated afresh at the new positions (``relax_gradient: fresh``), the direct O(N²)
+sum (no fast-evaluator error) at the scenario's step. "last" rows relax with the step's last
+evaluation of ∇u instead (``relax_gradient: last_stage``: no extra evaluation). Issue 20's rule:
 the cheapest variant whose CL is within 0.1 % of the reference is the one to ship. A row with
 the step halved shows the time-step error that every variant shares. Each variant runs after
 a 3-step warm-up (numba compiles once per process); the logger is off.
@@ -20,20 +22,30 @@ import time
 from vortexhub.core.config import load_scenario
 from vortexhub.runner import run_scenario
 
+FRESH = "engine.vpm.relax_gradient=fresh"
+LAST = "engine.vpm.relax_gradient=last_stage"
 VARIANTS = {
-    "reference: rk3, relax 1, direct": ["engine.vpm.evaluator.mode=direct"],
-    "rk3, relax 1, FMM 1e-4": ["engine.vpm.evaluator.accuracy=1e-4"],
-    "rk3, relax 1, FMM 1e-3": ["engine.vpm.evaluator.accuracy=1e-3"],
+    "reference: rk3, relax 1, direct": ["engine.vpm.evaluator.mode=direct", FRESH],
+    "rk3, relax 1, FMM 1e-4": ["engine.vpm.evaluator.accuracy=1e-4", FRESH],
+    "rk3, relax 1 last, FMM 1e-4": ["engine.vpm.evaluator.accuracy=1e-4", LAST],
+    "rk3, relax 1, FMM 1e-3": ["engine.vpm.evaluator.accuracy=1e-3", FRESH],
     "rk3, relax 2, FMM 1e-4": ["engine.vpm.evaluator.accuracy=1e-4",
-                               "engine.vpm.relax_every=2"],
+                               "engine.vpm.relax_every=2", FRESH],
     "euler, relax 1, FMM 1e-4": ["engine.vpm.integrator=euler",
-                                 "engine.vpm.evaluator.accuracy=1e-4"],
+                                 "engine.vpm.evaluator.accuracy=1e-4", FRESH],
+    "euler, relax 1 last, FMM 1e-4": ["engine.vpm.integrator=euler",
+                                      "engine.vpm.evaluator.accuracy=1e-4", LAST],
     "euler, relax 1, FMM 1e-3": ["engine.vpm.integrator=euler",
-                                 "engine.vpm.evaluator.accuracy=1e-3"],
+                                 "engine.vpm.evaluator.accuracy=1e-3", FRESH],
+    "euler, relax 1 last, FMM 1e-3": ["engine.vpm.integrator=euler",
+                                      "engine.vpm.evaluator.accuracy=1e-3", LAST],
     "euler, relax 2, FMM 1e-3": ["engine.vpm.integrator=euler",
                                  "engine.vpm.evaluator.accuracy=1e-3",
-                                 "engine.vpm.relax_every=2"],
-    "rk3, relax 1, FMM 1e-4, dt/2": ["engine.vpm.evaluator.accuracy=1e-4", "run.dt/2"],
+                                 "engine.vpm.relax_every=2", FRESH],
+    "rk3, relax 1, FMM 1e-4, dt/2": ["engine.vpm.evaluator.accuracy=1e-4", "run.dt/2", FRESH],
+    "euler, relax 1 last, FMM 1e-4, dt/2": ["engine.vpm.integrator=euler",
+                                            "engine.vpm.evaluator.accuracy=1e-4", "run.dt/2",
+                                            LAST],
 }
 COMMON = ["plugins.log.enabled=false", "plugins.vtk.enabled=false"]
 

@@ -22,6 +22,9 @@ engine:
   vpm:
     integrator: rk3
     relaxation: pedrizzetti
+    # relaxed with the third RK3 stage's ∇u: CT +0.05 % against a fresh evaluation at the new
+    # positions, at 3 instead of 4 evaluations per step (docs/theory_fast.md "Scheme choices")
+    relax_gradient: last_stage
     evaluator: {mode: auto, accuracy: 1.0e-4, precision: auto}
 plugins:
   rotor:

@@ -25,14 +25,16 @@ engine:
   lattice: {drag: sweep, induced_drag: trefftz}
   particles_every: 10           # [ticks] aero/particles: the MCAP logs each field
   vpm:
-    # Euler: of the integrator / relaxation / evaluator variants measured at this step
-    # (benchmarks/vpm_scheme_choices.py, docs/theory_fast.md "Scheme choices") the cheapest
-    # with CL within 0.1 % of the reference (RK3, direct sum): CL 0.23650 as with RK3, at 0.6
-    # of its CPU time; relaxing every 2nd step instead costs 0.33 % of CL
+    # Euler steps, relaxed with the step's own ∇u, FMM 1e-3: of the integrator / relaxation /
+    # evaluator variants measured at this step (benchmarks/vpm_scheme_choices.py,
+    # docs/theory_fast.md "Scheme choices") the cheapest with CL within 0.1 % of the
+    # reference (RK3, relaxation with a fresh ∇u, direct sum): CL 0.23649 against 0.23650, at
+    # 0.3 of its CPU time; relaxing every 2nd step instead costs 0.33 % of CL
     integrator: euler
     relaxation: pedrizzetti
+    relax_gradient: last_stage
     # auto: FMM above the measured crossover; precision auto = float32 FMM near field here
-    evaluator: {mode: auto, accuracy: 1.0e-4, precision: auto}
+    evaluator: {mode: auto, accuracy: 1.0e-3, precision: auto}
 plugins:
   monitor:
     use: monitors

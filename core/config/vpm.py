@@ -10,6 +10,7 @@ vpm:
   relaxation: pedrizzetti        # pedrizzetti | pedrizzetti_corrected | none
   rlxf: 0.3                      # factor per application (per step), or instead:
   # relax_rate: 142.67           # [1/s]: factor 1 - exp(-rate·relax_every·dt), the same per s
+  relax_gradient: fresh          # fresh (∇u again at the new positions) | last_stage (the step's)
   integrator: rk3                # rk3 (Williamson low-storage) | euler
   evaluator: {mode: auto, accuracy: 1.0e-4}
   sfs: {model: none}             # none | constant | dynamic (subfilter-scale stretching)
@@ -45,7 +46,9 @@ class EvaluatorSettings(StrictModel):
         Arithmetic of the pair loops (the FMM's far field is always float64). ``auto``: the
         direct sum in float64 (it is the exact reference), the FMM's near field in float32 for
         the Gaussian-erf kernel when ``accuracy >= 1e-4`` (it adds ~1e-7 relative error;
-        ``vortexhub.core.vpm.fast.fmm.near_precision``). ``float32`` (Gaussian-erf and singular
+        ``vortexhub.core.vpm.fast.fmm.near_precision``), and so the direct sums of probes (the
+        velocity at the lattice's and blades' points; ~1e-6, ``mode`` ``auto`` or ``fast``:
+        ``vortexhub.core.vpm.evaluate.direct_precision``). ``float32`` (Gaussian-erf and singular
         kernels only): both in float32, about 2.7x the direct pair rate on AVX2, relative error
         ~1e-6 (erf; singular ~1e-5 from its close pairs). See docs/theory_fast.md.
     """
@@ -129,6 +132,15 @@ class VPMSettings(StrictModel):
         the exact step of dΓ/dt = -k (Γ - |Γ| ω̂), so the relaxation over a second is the same
         at any step. ``rlxf`` r at a step dt is ``k = -ln(1 - r)/dt`` (0.3 at 2.5 ms: 142.67).
         Giving both, or a rate with ``relaxation: none``, is an error.
+    relax_gradient : {"last_stage", "fresh"}
+        The ∇u the relaxation takes ω from. ``last_stage``: the one the step's last evaluation
+        already gave (Euler: at the start of the step; RK3: its third stage, at t + 3dt/4), as
+        FLOWVPM's Euler step and MyVPM's RK3 do: no extra evaluation. ``fresh``: one more
+        evaluation at the particles' new positions (FLOWVPM's RK3 step), which costs one
+        evaluation per relaxed step: a third of an RK3 step, all of an Euler one's again.
+        Measured (docs/theory_fast.md "Scheme choices"): ``last_stage`` moves the swept wing's
+        CL by -0.006 % and the rotor hover's CT by +0.05 %, and those scenarios ship it; the
+        default stays ``fresh`` until the other scenarios' figures are measured with it.
     integrator : {"rk3", "euler"}
         Williamson's low-storage third-order Runge–Kutta, or forward Euler.
     max_particles : int
@@ -162,6 +174,7 @@ class VPMSettings(StrictModel):
     rlxf: float = Field(default=0.3, gt=0.0, le=1.0)
     relax_every: int = Field(default=1, ge=1)
     relax_rate: float | None = Field(default=None, gt=0.0)
+    relax_gradient: Literal["last_stage", "fresh"] = "fresh"
     integrator: Literal["rk3", "euler"] = "rk3"
     max_particles: int = Field(default=2_000_000, ge=1)
     blowup_growth: float | None = Field(default=10.0, gt=1.0)

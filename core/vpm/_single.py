@@ -163,6 +163,25 @@ def erf_gh_f32(rho2):
 
 
 @njit(cache=True, inline="always", fastmath=True, error_model="numpy")
+def erf_g_f32(rho2):
+    """G of the Gaussian-erf kernel at ρ² (float32, branch-free): ``erf_gh_f32`` without H,
+    for the velocity-only rows."""
+    rho, inv_rho, e, w = _erf_tail_f32(rho2)
+    g3_big = (ONE - w) * inv_rho * inv_rho * inv_rho
+    s = (rho2 - G_MID) * INV_G_HALF
+    g3 = G8
+    g3 = g3 * s + G7
+    g3 = g3 * s + G6
+    g3 = g3 * s + G5
+    g3 = g3 * s + G4
+    g3 = g3 * s + G3
+    g3 = g3 * s + G2
+    g3 = g3 * s + G1
+    g3 = g3 * s + G0
+    return g3 if rho2 < RHO2_SMALL else g3_big
+
+
+@njit(cache=True, inline="always", fastmath=True, error_model="numpy")
 def erf_dgh_f32(rho2):
     """(G - ρ⁻³, H + 3 ρ⁻⁵): the Gaussian-erf minus the singular kernel at ρ² >= 2 (float32,
     branch-free), from 1 - g = e (erfcx(ρ/√2) + √(2/π) ρ), e = exp(-ρ²/2):
@@ -299,3 +318,50 @@ def row_erfcorr_f32(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, r
             a = add_terms(a, pair_terms(gg * is3, hh * is3 * is2, dx, dy, dz, rgx[j], rgy[j],
                                         rgz[j]))
     return a
+
+
+@njit(cache=True, inline="always", fastmath=True, error_model="numpy")
+def _cross_add(u, q, dx, dy, dz, gx, gy, gz):
+    """u + q d x Γ (the velocity sums of one pair)."""
+    return (u[0] + q * (dy * gz - dz * gy), u[1] + q * (dz * gx - dx * gz),
+            u[2] + q * (dx * gy - dy * gx))
+
+
+@njit(cache=True, fastmath=True, error_model="numpy")
+def row_u_f32(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, j0, j1, erf,
+              pairwise):
+    """Velocity-only row (the 3 sums of u: q d x Γ), Gaussian-erf (``erf``) or singular kernel;
+    zero-distance pairs give nothing; cores and slicing as ``row_erf_f32`` (one loop per
+    kernel and core rule, so that each vectorises)."""
+    u = (ZERO, ZERO, ZERO)
+    rx, ry, rz, rgx, rgy, rgz = rx[j0:j1], ry[j0:j1], rz[j0:j1], rgx[j0:j1], rgy[j0:j1], rgz[j0:j1]
+    rs2, ri1, ri2 = rs2[j0:j1], ri1[j0:j1], ri2[j0:j1]
+    n = rx.shape[0]
+    if erf and pairwise:
+        for j in range(n):
+            dx = xi - rx[j]
+            dy = yi - ry[j]
+            dz = zi - rz[j]
+            r2 = dx * dx + dy * dy + dz * dz
+            is2 = ONE / (ai + beta * rs2[j])
+            q = erf_g_f32(r2 * is2) * is2 * np.sqrt(is2)
+            q = ZERO if r2 == ZERO else q
+            u = _cross_add(u, q, dx, dy, dz, rgx[j], rgy[j], rgz[j])
+    elif erf:
+        for j in range(n):
+            dx = xi - rx[j]
+            dy = yi - ry[j]
+            dz = zi - rz[j]
+            r2 = dx * dx + dy * dy + dz * dz
+            is2 = ri2[j]
+            q = erf_g_f32(r2 * is2) * is2 * ri1[j]
+            q = ZERO if r2 == ZERO else q
+            u = _cross_add(u, q, dx, dy, dz, rgx[j], rgy[j], rgz[j])
+    else:
+        for j in range(n):
+            dx = xi - rx[j]
+            dy = yi - ry[j]
+            dz = zi - rz[j]
+            q, _ = singular_qh_f32(dx * dx + dy * dy + dz * dz)
+            u = _cross_add(u, q, dx, dy, dz, rgx[j], rgy[j], rgz[j])
+    return u

@@ -36,6 +36,7 @@ from vortexhub.core.vpm._single import (
     F32_MIN_SIGMA,
     row_erf_f32,
     row_singular_f32,
+    row_u_f32,
 )
 from vortexhub.core.vpm.fast._tree import morton_keys
 from vortexhub.core.vpm.inputs import checked
@@ -183,6 +184,51 @@ def _make_u(kid, pairwise):
     return u_only
 
 
+@njit(cache=True, inline="always")
+def _block_offsets(order, tx, sx, k0, k1, rx, ry, rz):
+    """Centre of the targets ``order[k0:k1]`` (their bounding box's) and the sources' offsets
+    from it, formed in float64 and stored in float32 into ``rx``, ``ry``, ``rz``."""
+    lo = np.full(3, np.inf)
+    hi = np.full(3, -np.inf)
+    for k in range(k0, k1):
+        for a in range(3):
+            lo[a] = min(lo[a], tx[order[k], a])
+            hi[a] = max(hi[a], tx[order[k], a])
+    cx = 0.5 * (lo[0] + hi[0])
+    cy = 0.5 * (lo[1] + hi[1])
+    cz = 0.5 * (lo[2] + hi[2])
+    for j in range(sx.shape[0]):
+        rx[j] = sx[j, 0] - cx
+        ry[j] = sx[j, 1] - cy
+        rz[j] = sx[j, 2] - cz
+    return cx, cy, cz
+
+
+@njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
+def _u_f32(order, tx, tsig2, sx, gx, gy, gz, s2, i1, i2, erf, pairwise, accumulate, out_u):
+    """float32 u only, in the target blocks of ``_uj_f32`` (``_single.row_u_f32``)."""
+    m = order.shape[0]
+    n = sx.shape[0]
+    nb = (m + F32_TARGET_BLOCK - 1) // F32_TARGET_BLOCK
+    f32 = np.float32
+    beta = f32(0.5)
+    for b in prange(nb):
+        k0 = b * F32_TARGET_BLOCK
+        k1 = min(m, k0 + F32_TARGET_BLOCK)
+        rx = np.empty(n, f32)
+        ry = np.empty(n, f32)
+        rz = np.empty(n, f32)
+        cx, cy, cz = _block_offsets(order, tx, sx, k0, k1, rx, ry, rz)
+        for k in range(k0, k1):
+            i = order[k]
+            ai = f32(0.5 * tsig2[i]) if pairwise else f32(0.0)
+            r = row_u_f32(f32(tx[i, 0] - cx), f32(tx[i, 1] - cy), f32(tx[i, 2] - cz), ai, beta,
+                          rx, ry, rz, gx, gy, gz, s2, i1, i2, 0, n, erf, pairwise)
+            c = -_INV_4PI
+            for a in range(3):
+                out_u[i, a] = (out_u[i, a] if accumulate else 0.0) + c * np.float64(r[a])
+
+
 @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
 def _uj_f32(order, tx, tsig2, sx, gx, gy, gz, s2, i1, i2, erf, pairwise, skip, accumulate,
             out_u, out_J):
@@ -198,22 +244,10 @@ def _uj_f32(order, tx, tsig2, sx, gx, gy, gz, s2, i1, i2, erf, pairwise, skip, a
     for b in prange(nb):
         k0 = b * F32_TARGET_BLOCK
         k1 = min(m, k0 + F32_TARGET_BLOCK)
-        lo = np.full(3, np.inf)
-        hi = np.full(3, -np.inf)
-        for k in range(k0, k1):
-            for a in range(3):
-                lo[a] = min(lo[a], tx[order[k], a])
-                hi[a] = max(hi[a], tx[order[k], a])
-        cx = 0.5 * (lo[0] + hi[0])
-        cy = 0.5 * (lo[1] + hi[1])
-        cz = 0.5 * (lo[2] + hi[2])
         rx = np.empty(n, f32)
         ry = np.empty(n, f32)
         rz = np.empty(n, f32)
-        for j in range(n):
-            rx[j] = sx[j, 0] - cx
-            ry[j] = sx[j, 1] - cy
-            rz[j] = sx[j, 2] - cz
+        cx, cy, cz = _block_offsets(order, tx, sx, k0, k1, rx, ry, rz)
         for k in range(k0, k1):
             i = order[k]
             xf = f32(tx[i, 0] - cx)
@@ -325,7 +359,8 @@ def induced_velocity(targets_x, src_x, src_gamma, src_sigma, kernel_id, target_s
 
     Pair core rule: σ_ij = σ_j when ``target_sigma`` is None, else sqrt((σ_i² + σ_j²)/2).
     Zero-distance pairs contribute nothing (u has no r → 0 self term for any kernel).
-    ``precision="float32"`` runs the float32 u + ∇u loop and returns its u.
+    ``precision="float32"``: the float32 velocity rows (``_single.row_u_f32``) in the target
+    blocks of the u + ∇u loop.
 
     Returns
     -------
@@ -333,12 +368,14 @@ def induced_velocity(targets_x, src_x, src_gamma, src_sigma, kernel_id, target_s
     """
     _check_precision(precision)
     if precision == "float32":
-        m = np.shape(targets_x)[0] if np.ndim(targets_x) == 2 else 0
-        u, _ = induced_velocity_gradient(targets_x, src_x, src_gamma, src_sigma, kernel_id,
-                                         target_sigma=target_sigma, out_u=out_u,
-                                         out_J=np.zeros((m, 3, 3)), skip_self=skip_self,
-                                         accumulate=accumulate, precision="float32")
-        return u
+        tx, sx, gam, sig, tsig, kid, out_u, _ = checked(
+            targets_x, src_x, src_gamma, src_sigma, kernel_id, target_sigma, out_u, None, False)
+        cols = _f32_sources(sx, gam, sig, kid, tsig)
+        order = np.argsort(morton_keys(tx), kind="stable") if len(tx) else np.zeros(0, np.int64)
+        ts2 = np.zeros(len(tx)) if tsig is None else tsig * tsig
+        _u_f32(order, tx, ts2, sx, *cols, kid == GAUSSIAN_ERF, tsig is not None,
+               bool(accumulate), out_u)
+        return out_u
     t, tsig, src, kid, out_u, _ = _prepare(targets_x, src_x, src_gamma, src_sigma, kernel_id,
                                            target_sigma, out_u, None, False)
     loop = _loop(False, kid, target_sigma is not None, skip_self)

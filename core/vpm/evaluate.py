@@ -16,8 +16,9 @@ the choice between the O(N²) direct sum (``vortexhub.core.vpm.direct``) and the
   mode too, since a few hundred points against the field cost less as M N pairs than the
   trees over the whole field; above that the rules above apply.
 
-``precision`` picks the pair loops' arithmetic: ``auto`` = direct in float64, the FMM near field
-as ``vortexhub.core.vpm.fast.fmm.near_precision`` decides; ``float64``/``float32`` for both.
+``precision`` picks the pair loops' arithmetic: ``auto`` = direct in float64 (probes outside
+``mode: direct`` as the FMM near field: :func:`direct_precision`), the FMM near field as
+``vortexhub.core.vpm.fast.fmm.near_precision`` decides; ``float64``/``float32`` for both.
 """
 
 from __future__ import annotations
@@ -29,7 +30,8 @@ from vortexhub.core.vpm import direct
 from vortexhub.core.vpm.fast import fmm
 from vortexhub.core.vpm.fast.crossover import CROSSOVER_N
 
-__all__ = ["MIN_FAST_SIDE", "PROBE_DIRECT_PAIRS", "choose", "crossover_n", "evaluate"]
+__all__ = ["MIN_FAST_SIDE", "PROBE_DIRECT_PAIRS", "choose", "crossover_n", "direct_precision",
+           "evaluate"]
 
 #: Fewest targets and fewest sources for which ``auto`` considers the fast evaluator.
 MIN_FAST_SIDE = 64
@@ -74,6 +76,21 @@ def choose(n_sources: int, settings: EvaluatorSettings, n_targets: int | None = 
     nc = crossover_n(settings)
     return "fast" if m * n_sources >= nc * nc and min(m, n_sources) >= MIN_FAST_SIDE \
         else "direct"
+
+
+def direct_precision(settings: EvaluatorSettings, kernel_id: int, src_sigma,
+                     probes: bool) -> str:
+    """Arithmetic of a direct sum: the settings' ``precision``, or for ``auto`` float64 —
+    except for probes in ``auto`` and ``fast`` mode, which take float32 wherever the FMM's near
+    field would (``fmm.near_precision``: Gaussian-erf kernel, ``accuracy >= 1e-4``): the probes'
+    ~1e-6 relative error is within that accuracy, and the float32 velocity rows have 2x the
+    pair rate. ``mode: direct`` stays float64 (the exact reference)."""
+    if settings.precision != "auto":
+        return settings.precision
+    if not probes or settings.mode == "direct":
+        return "float64"
+    min_sigma = float(np.min(src_sigma)) if len(src_sigma) else 1.0
+    return fmm.near_precision(kernel_id, settings.accuracy, "auto", min_sigma)
 
 
 def evaluate(source, kernel_id: int, settings: EvaluatorSettings | None = None,
@@ -125,7 +142,7 @@ def evaluate(source, kernel_id: int, settings: EvaluatorSettings | None = None,
             tx, sx, sg, ss, kernel_id, target_sigma=target_sigma, out_u=out_u, out_J=out_J,
             skip_self=skip_self, accuracy=settings.accuracy, precision=settings.precision)
         return u, (J if gradient else None)
-    precision = "float64" if settings.precision == "auto" else settings.precision
+    precision = direct_precision(settings, kernel_id, ss, probes)
     if gradient:
         return direct.induced_velocity_gradient(tx, sx, sg, ss, kernel_id,
                                                 target_sigma=target_sigma, out_u=out_u,

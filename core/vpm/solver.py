@@ -10,10 +10,11 @@ Step algorithm (``VPMSolver.step(dt, t)``), one call per engine step:
    ``vpm.sfs``, ``vortexhub.core.vpm.sfs``, its coefficient set at the first stage) for the
    free particles, update the registers
    q ← a q + dt f, y ← y + b q. Static particles keep x, Γ, σ.
-2. Relaxation every ``relax_every`` steps: re-evaluate ∇u at the new positions and relax Γ
-   towards ω (FLOWVPM does the same extra evaluation after its RK3 step), with ``rlxf`` or,
+2. Relaxation every ``relax_every`` steps: relax Γ towards ω = ∇ × u, with ``rlxf`` or,
    given ``relax_rate``, the factor of that rate over the interval (``relax_factor(dt)``);
-   particles held by the caller (a surface's near wake) are not relaxed.
+   particles held by the caller (a surface's near wake) are not relaxed. ω comes from the
+   ∇u of the step's last evaluation (``relax_gradient: last_stage``: FLOWVPM's Euler step,
+   MyVPM's RK3) or from one more evaluation at the new positions (``fresh``: FLOWVPM's RK3).
 3. Core spreading: when max σ of the free particles exceeds β σ₀, reset every free core to
    σ₀ and re-fit Γ (RBF, ``viscous.rbf_refit``).
 4. Blow-up check: any non-finite x, Γ, σ, or max|Γ| grown by more than ``blowup_growth`` in
@@ -203,11 +204,12 @@ class VPMSolver:
             f.sigma[free] += b * qs[free]
 
     def _relax(self, t1, dt):
-        """Relax the free particles' Γ towards ω = ∇ × u at their new positions, except those
-        held by :meth:`step`."""
+        """Relax the free particles' Γ towards ω = ∇ × u, except those held by :meth:`step`:
+        ∇u at the new positions (``relax_gradient: fresh``) or the last stage's."""
         f = self.field
         s = self.settings
-        self._evaluate_field(t1)
+        if s.relax_gradient == "fresh":
+            self._evaluate_field(t1)
         skip = f.static if self._hold is None else (f.static | self._hold)
         equations.relax(skip, f.gamma, f.J, s.relax_factor(dt),
                         s.relaxation == "pedrizzetti_corrected")

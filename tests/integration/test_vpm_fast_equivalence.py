@@ -98,7 +98,8 @@ def test_ring_direct_and_fast_agree_long(calls):
 
 def wing_figures(mode, steps, accuracy, out):
     """Final CL, CD and particle count of a short configs/swept_wing.yaml run, with RK3 steps
-    (three evaluations and the relaxation's per step, which the call counts below expect)."""
+    (three evaluations per step, the relaxation reusing the third's ∇u: the scenario's
+    ``relax_gradient: last_stage``; the call counts below expect them)."""
     res = run("swept_wing", [f"run.steps={steps}", "plugins.log.enabled=false",
                              "engine.vpm.integrator=rk3",
                              f"engine.vpm.evaluator.mode={mode}",
@@ -113,11 +114,11 @@ def check_wing(steps, accuracy, calls, tmp_path):
     assert calls["fast"] == 0 and calls["direct"] > 0
     n_direct = calls["direct"]
     cl_f, cd_f, n_f = wing_figures("fast", steps, accuracy, tmp_path / "fast")
-    # the wake (every VPM stage and relaxation: 4 per step) runs on the fast evaluator; the
+    # the wake (every VPM stage: 3 per step) runs on the fast evaluator; the
     # few hundred probe points may stay direct (vortexhub.core.vpm.evaluate.PROBE_DIRECT_PAIRS);
     # since the wake near field, a second direct sum per step: the newest rows' particles at
     # the lattice's points, which core/engine/near_wake.py replaces by filaments
-    assert calls["fast"] >= 4 * steps
+    assert calls["fast"] >= 3 * steps
     assert calls["direct"] - n_direct <= 2 * steps
     # the wake has grown to a few thousand particles, and the lift is the steady one
     # (Weber & Brebner CL = 0.238 at the end of the full run)

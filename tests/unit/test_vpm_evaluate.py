@@ -6,10 +6,16 @@ from pydantic import ValidationError
 
 from vortexhub.core.config.vpm import EvaluatorSettings, VPMSettings
 from vortexhub.core.vpm import direct
-from vortexhub.core.vpm.evaluate import PROBE_DIRECT_PAIRS, choose, crossover_n, evaluate
+from vortexhub.core.vpm.evaluate import (
+    PROBE_DIRECT_PAIRS,
+    choose,
+    crossover_n,
+    direct_precision,
+    evaluate,
+)
 from vortexhub.core.vpm.fast import CROSSOVER_N
 from vortexhub.core.vpm.field import ParticleField
-from vortexhub.core.vpm.kernels import GAUSSIAN_ERF
+from vortexhub.core.vpm.kernels import GAUSSIAN_ERF, WINCKELMANS
 
 
 def test_choose():
@@ -67,3 +73,33 @@ def test_float32_precision_reaches_the_evaluators(mode):
     err = np.linalg.norm(u32 - u64) / np.linalg.norm(u64)
     assert 0.0 < err < 1e-5
     assert np.linalg.norm(J32 - J64) / np.linalg.norm(J64) < 1e-5
+
+
+def test_probes_take_float32_where_the_fmm_near_field_does():
+    """Probes (velocity at points that are not the particles) in auto/fast mode use the float32
+    rows when the FMM would (Gaussian-erf, accuracy >= 1e-4): ~1e-6 relative error against the
+    float64 sum (tests/unit/test_vpm_single.py), far inside the accuracy asked; ``mode:
+    direct`` (the reference) and the particles' own evaluation stay float64."""
+    sig = np.full(10, 0.1)
+    auto = EvaluatorSettings(mode="auto", accuracy=1e-4)
+    assert direct_precision(auto, GAUSSIAN_ERF, sig, probes=True) == "float32"
+    assert direct_precision(auto, GAUSSIAN_ERF, sig, probes=False) == "float64"
+    assert direct_precision(EvaluatorSettings(mode="fast", accuracy=1e-3), GAUSSIAN_ERF, sig,
+                            probes=True) == "float32"
+    assert direct_precision(EvaluatorSettings(mode="direct"), GAUSSIAN_ERF, sig,
+                            probes=True) == "float64"
+    assert direct_precision(EvaluatorSettings(accuracy=1e-5), GAUSSIAN_ERF, sig,
+                            probes=True) == "float64"
+    assert direct_precision(auto, WINCKELMANS, sig, probes=True) == "float64"
+    assert direct_precision(auto, GAUSSIAN_ERF, sig * 1e-6, probes=True) == "float64"
+    assert direct_precision(EvaluatorSettings(precision="float64"), GAUSSIAN_ERF, sig,
+                            probes=True) == "float64"
+    rng = np.random.default_rng(5)
+    x, g, s = rng.random((400, 3)), rng.normal(size=(400, 3)), np.full(400, 0.05)
+    t = rng.random((60, 3))
+    u64 = direct.induced_velocity(t, x, g, s, GAUSSIAN_ERF)
+    u_auto, _ = evaluate((x, g, s), GAUSSIAN_ERF, auto, targets_x=t, gradient=False)
+    u_ref, _ = evaluate((x, g, s), GAUSSIAN_ERF, EvaluatorSettings(mode="direct"), targets_x=t,
+                        gradient=False)
+    assert np.array_equal(u_ref, u64) and not np.array_equal(u_auto, u64)
+    assert np.linalg.norm(u_auto - u64) / np.linalg.norm(u64) < 3e-6

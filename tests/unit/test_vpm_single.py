@@ -92,14 +92,15 @@ def test_correction_kernel_is_float32_accurate():
     assert np.all(g == 0.0) and np.all(h == 0.0)
 
 
-def test_float32_row_is_vectorised():
+@pytest.mark.parametrize("name", ["row_erf_f32", "row_u_f32"])
+def test_float32_row_is_vectorised(name):
     # the point of the float32 path: 8-wide packed-single AVX2 code (a float64 constant left in
     # the chain, or a non-inlined call, falls back to scalar 'ss' code and is slower than
     # float64; docs/theory_fast.md)
     if "+avx2" not in binding.get_host_cpu_features().flatten():
         pytest.skip("host has no AVX2")
     # a fresh, uncached compile: a function loaded from numba's disk cache has no assembly text
-    row = njit(fastmath=True, error_model="numpy")(_single.row_erf_f32.py_func)
+    row = njit(fastmath=True, error_model="numpy")(getattr(_single, name).py_func)
     x = np.zeros(64, F32)
     row(F32(0), F32(0), F32(0), F32(0), F32(0.5), x, x, x, x, x, x, x + 1, x + 1, x + 1, 0, 64,
         True, False)
@@ -140,6 +141,12 @@ def test_direct_float32_singular_and_accumulate():
     induced_velocity_gradient(x, x, g, s, SINGULAR, out_u=u3, out_J=J3, accumulate=True,
                               precision="float32")
     assert rel(u3 - 1.0, u) < 1e-4 and rel(J3 - 1.0, J) < 1e-4
+    # the velocity-only rows (probes): the same tolerance, and accumulate adds
+    t = x[::5] + 1e-3
+    u = induced_velocity(t, x, g, s, SINGULAR)
+    u3 = np.ones_like(u)
+    induced_velocity(t, x, g, s, SINGULAR, out_u=u3, accumulate=True, precision="float32")
+    assert rel(u3 - 1.0, u) < 1e-4
 
 
 @pytest.mark.parametrize("pairwise", [False, True])
