@@ -3,15 +3,17 @@
 Usage: ``python benchmarks/vpm_scheme_choices.py [--scenario swept_wing] [KEY=VALUE ...]``
 
 Runs the scenario (default: the packaged ``swept_wing``, 40 steps) once per variant of the
-VPM's numerics and prints, for each, the lift ``CL`` (the aero monitor's mean over the last
-10 % of the steps), its difference from the reference variant, the wall and process CPU time
-and the particle count. The reference is the most accurate variant here: RK3, relaxation every
-step with ∇u evaluated afresh at the new positions (``relax_gradient: fresh``), the direct O(N²)
-sum (no fast-evaluator error) at the scenario's step. "last" rows relax with the step's last
-evaluation of ∇u instead (``relax_gradient: last_stage``: no extra evaluation). Issue 20's rule:
-the cheapest variant whose CL is within 0.1 % of the reference is the one to ship. A row with
-the step halved shows the time-step error that every variant shares. Each variant runs after
-a 3-step warm-up (numba compiles once per process); the logger is off.
+VPM's numerics (each names its integrator, relaxation gradient and accuracy, so that the rows
+do not depend on what the scenario ships) and prints, for each, the lift ``CL`` (the aero
+monitor's mean over the last 10 % of the steps), its difference from the reference variant, the
+wall and process CPU time and the particle count. The reference is the most accurate variant
+here: RK3, relaxation every step with ∇u evaluated afresh at the new positions
+(``relax_gradient: fresh``), the direct O(N²) sum (no fast-evaluator error) at the scenario's
+step. "last" rows relax with the step's last evaluation of ∇u instead (``relax_gradient:
+last_stage``: no extra evaluation). Issue 20's rule: the cheapest variant whose CL is within
+0.1 % of the reference is the one to ship. A row with the step halved shows the time-step error
+that every variant shares. Each variant runs after a 3-step warm-up (numba compiles once per
+process); the logger is off.
 """
 
 from __future__ import annotations
@@ -24,28 +26,25 @@ from vortexhub.runner import run_scenario
 
 FRESH = "engine.vpm.relax_gradient=fresh"
 LAST = "engine.vpm.relax_gradient=last_stage"
+RK3 = "engine.vpm.integrator=rk3"
+EULER = "engine.vpm.integrator=euler"
 VARIANTS = {
-    "reference: rk3, relax 1, direct": ["engine.vpm.evaluator.mode=direct", FRESH],
-    "rk3, relax 1, FMM 1e-4": ["engine.vpm.evaluator.accuracy=1e-4", FRESH],
-    "rk3, relax 1 last, FMM 1e-4": ["engine.vpm.evaluator.accuracy=1e-4", LAST],
-    "rk3, relax 1, FMM 1e-3": ["engine.vpm.evaluator.accuracy=1e-3", FRESH],
-    "rk3, relax 2, FMM 1e-4": ["engine.vpm.evaluator.accuracy=1e-4",
+    "reference: rk3, relax 1, direct": [RK3, "engine.vpm.evaluator.mode=direct", FRESH],
+    "rk3, relax 1, FMM 1e-4": [RK3, "engine.vpm.evaluator.accuracy=1e-4", FRESH],
+    "rk3, relax 1 last, FMM 1e-4": [RK3, "engine.vpm.evaluator.accuracy=1e-4", LAST],
+    "rk3, relax 1, FMM 1e-3": [RK3, "engine.vpm.evaluator.accuracy=1e-3", FRESH],
+    "rk3, relax 2, FMM 1e-4": [RK3, "engine.vpm.evaluator.accuracy=1e-4",
                                "engine.vpm.relax_every=2", FRESH],
-    "euler, relax 1, FMM 1e-4": ["engine.vpm.integrator=euler",
-                                 "engine.vpm.evaluator.accuracy=1e-4", FRESH],
-    "euler, relax 1 last, FMM 1e-4": ["engine.vpm.integrator=euler",
-                                      "engine.vpm.evaluator.accuracy=1e-4", LAST],
-    "euler, relax 1, FMM 1e-3": ["engine.vpm.integrator=euler",
-                                 "engine.vpm.evaluator.accuracy=1e-3", FRESH],
-    "euler, relax 1 last, FMM 1e-3": ["engine.vpm.integrator=euler",
-                                      "engine.vpm.evaluator.accuracy=1e-3", LAST],
-    "euler, relax 2, FMM 1e-3": ["engine.vpm.integrator=euler",
-                                 "engine.vpm.evaluator.accuracy=1e-3",
+    "euler, relax 1, FMM 1e-4": [EULER, "engine.vpm.evaluator.accuracy=1e-4", FRESH],
+    "euler, relax 1 last, FMM 1e-4": [EULER, "engine.vpm.evaluator.accuracy=1e-4", LAST],
+    "euler, relax 1, FMM 1e-3": [EULER, "engine.vpm.evaluator.accuracy=1e-3", FRESH],
+    "euler, relax 1 last, FMM 1e-3": [EULER, "engine.vpm.evaluator.accuracy=1e-3", LAST],
+    "euler, relax 2, FMM 1e-3": [EULER, "engine.vpm.evaluator.accuracy=1e-3",
                                  "engine.vpm.relax_every=2", FRESH],
-    "rk3, relax 1, FMM 1e-4, dt/2": ["engine.vpm.evaluator.accuracy=1e-4", "run.dt/2", FRESH],
-    "euler, relax 1 last, FMM 1e-4, dt/2": ["engine.vpm.integrator=euler",
-                                            "engine.vpm.evaluator.accuracy=1e-4", "run.dt/2",
-                                            LAST],
+    "rk3, relax 1, FMM 1e-4, dt/2": [RK3, "engine.vpm.evaluator.accuracy=1e-4", "run.dt/2",
+                                     FRESH],
+    "euler, relax 1 last, FMM 1e-3, dt/2": [EULER, "engine.vpm.evaluator.accuracy=1e-3",
+                                            "run.dt/2", LAST],
 }
 COMMON = ["plugins.log.enabled=false", "plugins.vtk.enabled=false"]
 
