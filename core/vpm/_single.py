@@ -131,15 +131,8 @@ def _erf_tail_f32(rho2):
 
 
 @njit(cache=True, inline="always", fastmath=True, error_model="numpy")
-def erf_gh_f32(rho2):
-    """(G, H) of the Gaussian-erf kernel at ρ² (float32, branch-free); see the module doc."""
-    rho, inv_rho, e, w = _erf_tail_f32(rho2)
-    g = ONE - w
-    ir2 = inv_rho * inv_rho
-    ir3 = ir2 * inv_rho
-    g3_big = g * ir3
-    h_big = (SQ2PI * rho2 * rho * e - THREE * g) * ir3 * ir2
-    s = (rho2 - G_MID) * INV_G_HALF
+def _g_small(s):
+    """G below ρ² = 2: the degree-8 fit of its Taylor series, at s = (ρ² - G_MID)/G_HALF."""
     g3 = G8
     g3 = g3 * s + G7
     g3 = g3 * s + G6
@@ -149,6 +142,20 @@ def erf_gh_f32(rho2):
     g3 = g3 * s + G2
     g3 = g3 * s + G1
     g3 = g3 * s + G0
+    return g3
+
+
+@njit(cache=True, inline="always", fastmath=True, error_model="numpy")
+def erf_gh_f32(rho2):
+    """(G, H) of the Gaussian-erf kernel at ρ² (float32, branch-free); see the module doc."""
+    rho, inv_rho, e, w = _erf_tail_f32(rho2)
+    g = ONE - w
+    ir2 = inv_rho * inv_rho
+    ir3 = ir2 * inv_rho
+    g3_big = g * ir3
+    h_big = (SQ2PI * rho2 * rho * e - THREE * g) * ir3 * ir2
+    s = (rho2 - G_MID) * INV_G_HALF
+    g3 = _g_small(s)
     hs = H8
     hs = hs * s + H7
     hs = hs * s + H6
@@ -168,16 +175,7 @@ def erf_g_f32(rho2):
     for the velocity-only rows."""
     rho, inv_rho, e, w = _erf_tail_f32(rho2)
     g3_big = (ONE - w) * inv_rho * inv_rho * inv_rho
-    s = (rho2 - G_MID) * INV_G_HALF
-    g3 = G8
-    g3 = g3 * s + G7
-    g3 = g3 * s + G6
-    g3 = g3 * s + G5
-    g3 = g3 * s + G4
-    g3 = g3 * s + G3
-    g3 = g3 * s + G2
-    g3 = g3 * s + G1
-    g3 = g3 * s + G0
+    g3 = _g_small((rho2 - G_MID) * INV_G_HALF)
     return g3 if rho2 < RHO2_SMALL else g3_big
 
 

@@ -185,9 +185,14 @@ def _make_u(kid, pairwise):
 
 
 @njit(cache=True, inline="always")
-def _block_offsets(order, tx, sx, k0, k1, rx, ry, rz):
-    """Centre of the targets ``order[k0:k1]`` (their bounding box's) and the sources' offsets
-    from it, formed in float64 and stored in float32 into ``rx``, ``ry``, ``rz``."""
+def _block_offsets(order, tx, sx, k0, k1):
+    """The sources' offsets (rx, ry, rz), formed in float64 and stored in float32, from the
+    centre (cx, cy, cz) of the targets ``order[k0:k1]`` (their bounding box's), and that
+    centre."""
+    n = sx.shape[0]
+    rx = np.empty(n, np.float32)
+    ry = np.empty(n, np.float32)
+    rz = np.empty(n, np.float32)
     lo = np.full(3, np.inf)
     hi = np.full(3, -np.inf)
     for k in range(k0, k1):
@@ -197,11 +202,11 @@ def _block_offsets(order, tx, sx, k0, k1, rx, ry, rz):
     cx = 0.5 * (lo[0] + hi[0])
     cy = 0.5 * (lo[1] + hi[1])
     cz = 0.5 * (lo[2] + hi[2])
-    for j in range(sx.shape[0]):
+    for j in range(n):
         rx[j] = sx[j, 0] - cx
         ry[j] = sx[j, 1] - cy
         rz[j] = sx[j, 2] - cz
-    return cx, cy, cz
+    return rx, ry, rz, cx, cy, cz
 
 
 @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
@@ -215,10 +220,7 @@ def _u_f32(order, tx, tsig2, sx, gx, gy, gz, s2, i1, i2, erf, pairwise, accumula
     for b in prange(nb):
         k0 = b * F32_TARGET_BLOCK
         k1 = min(m, k0 + F32_TARGET_BLOCK)
-        rx = np.empty(n, f32)
-        ry = np.empty(n, f32)
-        rz = np.empty(n, f32)
-        cx, cy, cz = _block_offsets(order, tx, sx, k0, k1, rx, ry, rz)
+        rx, ry, rz, cx, cy, cz = _block_offsets(order, tx, sx, k0, k1)
         for k in range(k0, k1):
             i = order[k]
             ai = f32(0.5 * tsig2[i]) if pairwise else f32(0.0)
@@ -244,10 +246,7 @@ def _uj_f32(order, tx, tsig2, sx, gx, gy, gz, s2, i1, i2, erf, pairwise, skip, a
     for b in prange(nb):
         k0 = b * F32_TARGET_BLOCK
         k1 = min(m, k0 + F32_TARGET_BLOCK)
-        rx = np.empty(n, f32)
-        ry = np.empty(n, f32)
-        rz = np.empty(n, f32)
-        cx, cy, cz = _block_offsets(order, tx, sx, k0, k1, rx, ry, rz)
+        rx, ry, rz, cx, cy, cz = _block_offsets(order, tx, sx, k0, k1)
         for k in range(k0, k1):
             i = order[k]
             xf = f32(tx[i, 0] - cx)
