@@ -28,8 +28,8 @@ engine:
     # Euler steps, relaxed with the step's own ∇u, FMM 1e-3: of the integrator / relaxation /
     # evaluator variants measured at this step (benchmarks/vpm_scheme_choices.py,
     # docs/theory_fast.md "Scheme choices") the cheapest with CL within 0.1 % of the
-    # reference (RK3, relaxation with a fresh ∇u, direct sum): CL 0.23649 against 0.23650, at
-    # 0.3 of its CPU time; relaxing every 2nd step instead costs 0.33 % of CL
+    # reference (RK3, relaxation with a fresh ∇u, direct sum): CL 0.23649 against 0.23651, at
+    # 0.11 of its CPU time; relaxing every 2nd step instead costs 0.33 % of CL
     integrator: euler
     relaxation: pedrizzetti
     relax_gradient: last_stage
