@@ -10,6 +10,8 @@ slot ``nt`` of a scratch vector, which is kept at zero.
 import numpy as np
 from numba import njit, prange
 
+from vortexhub.core.vpm.fast._dealing import dealt, n_chunks
+
 
 @njit(cache=True, inline="always")
 def _monomials(h0, h1, h2, mono, out):
@@ -91,13 +93,13 @@ def m2l(tcenter, scenter, M, L, ptr, src, rec, deg, m2l_i, m2l_c, m2l_kptr, nt):
     nmax = 1
     for a in range(na):
         nmax = max(nmax, ptr[a + 1] - ptr[a])
-    nchunk = min(na, 256)
+    nchunk = n_chunks(na)
     for ch in prange(nchunk):
         A = np.zeros((nt + 1, nmax))
         Mb = np.zeros((nt, 3, nmax))
         R = np.zeros((3, nmax))
         inv = np.zeros(nmax)
-        for a in range(ch, na, nchunk):
+        for a in dealt(ch, nchunk, na):
             q0 = ptr[a]
             nb = ptr[a + 1] - q0
             if nb == 0:
@@ -171,3 +173,96 @@ def downward(L, parent, center, mono, sh_i, sh_c, nt):
             L[c, sm, 0] += f * L[pa, big, 0]
             L[c, sm, 1] += f * L[pa, big, 1]
             L[c, sm, 2] += f * L[pa, big, 2]
+
+
+@njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
+def m2l_f32(tcenter, scenter, M, L, ptr, src, rec, deg, m2l_i, m2l_c32, m2l_kptr, nt):
+    """:func:`m2l` with the Taylor coefficients, multipoles and table sums in float32 (8 lanes
+    per AVX2 vector, half the bytes of the rows through the cache); ``L`` stays float64.
+
+    Per target cell, the distance ``s`` [m] to its nearest far source cell scales the terms to
+    O(1) whatever the units (``a_m(R) = s^-(|m|+1) a_m(R/s)``, multipoles ``M_n / s^|n|``,
+    local ``L_k`` times ``s^-(|k|+1)``): with the opening criterion the scaled coefficients are
+    at most a few units and the scaled multipoles at most |Γ|, so float32 neither overflows nor
+    underflows, and each term keeps float32's relative precision (~6e-8; the sums over the
+    sources and rows of a target cell stay near 1e-6, docs/theory_fast.md).
+    """
+    f32 = np.float32
+    na = ptr.shape[0] - 1
+    nmax = 1
+    for a in range(na):
+        nmax = max(nmax, ptr[a + 1] - ptr[a])
+    pmax = 0
+    for t in range(nt):
+        pmax = max(pmax, deg[t])
+    c1 = np.empty(nt, f32)
+    c2 = np.empty(nt, f32)
+    for t in range(1, nt):
+        m = deg[t]
+        c1[t] = f32(-(2.0 * m - 1.0) / m)
+        c2[t] = f32(-(m - 1.0) / m)
+    nchunk = n_chunks(na)
+    for ch in prange(nchunk):
+        A = np.zeros((nt + 1, nmax), f32)
+        Mb = np.zeros((nt, 3, nmax), f32)
+        R = np.zeros((3, nmax), f32)
+        inv = np.zeros(nmax, f32)
+        sp = np.empty(pmax + 2)
+        for a in dealt(ch, nchunk, na):
+            q0 = ptr[a]
+            nb = ptr[a + 1] - q0
+            if nb == 0:
+                continue
+            s2 = np.inf
+            for lane in range(nb):
+                b = src[q0 + lane]
+                s2 = min(s2, (tcenter[a, 0] - scenter[b, 0]) ** 2
+                         + (tcenter[a, 1] - scenter[b, 1]) ** 2
+                         + (tcenter[a, 2] - scenter[b, 2]) ** 2)
+            inv_s = 1.0 / np.sqrt(s2)
+            sp[0] = 1.0
+            for d in range(1, pmax + 2):
+                sp[d] = sp[d - 1] * inv_s
+            for lane in range(nb):
+                b = src[q0 + lane]
+                for d in range(3):
+                    R[d, lane] = f32((tcenter[a, d] - scenter[b, d]) * inv_s)
+                for t in range(nt):
+                    w = sp[deg[t]]
+                    Mb[t, 0, lane] = f32(M[b, t, 0] * w)
+                    Mb[t, 1, lane] = f32(M[b, t, 1] * w)
+                    Mb[t, 2, lane] = f32(M[b, t, 2] * w)
+            for lane in range(nb):
+                inv[lane] = f32(1.0) / (R[0, lane] ** 2 + R[1, lane] ** 2 + R[2, lane] ** 2)
+                A[0, lane] = np.sqrt(inv[lane])
+            for t in range(1, nt):
+                _taylor_row(A[t], A[rec[t, 0]], A[rec[t, 1]], A[rec[t, 2]], A[rec[t, 3]],
+                            A[rec[t, 4]], A[rec[t, 5]], R[0], R[1], R[2], inv, c1[t], c2[t], nb)
+            for k in range(nt):
+                s0 = f32(0.0)
+                s1 = f32(0.0)
+                s2k = f32(0.0)
+                for r in range(m2l_kptr[k], m2l_kptr[k + 1]):
+                    n = m2l_i[r, 1]
+                    d0, d1, d2 = _dot3_f32(A[m2l_i[r, 2]], Mb[n, 0], Mb[n, 1], Mb[n, 2], nb)
+                    c = m2l_c32[r]
+                    s0 += c * d0
+                    s1 += c * d1
+                    s2k += c * d2
+                w = sp[deg[k] + 1]
+                L[a, k, 0] += np.float64(s0) * w
+                L[a, k, 1] += np.float64(s1) * w
+                L[a, k, 2] += np.float64(s2k) * w
+
+
+@njit(cache=True, inline="always", fastmath=True)
+def _dot3_f32(a, m0, m1, m2, nb):
+    """:func:`_dot3` of float32 rows, summed in float32 (8 lanes per vector)."""
+    d0 = np.float32(0.0)
+    d1 = np.float32(0.0)
+    d2 = np.float32(0.0)
+    for lane in range(nb):
+        d0 += a[lane] * m0[lane]
+        d1 += a[lane] * m1[lane]
+        d2 += a[lane] * m2[lane]
+    return d0, d1, d2

@@ -28,6 +28,7 @@ from vortexhub.core.vpm._single import (
     row_erfcorr_f32,
     row_singular_f32,
 )
+from vortexhub.core.vpm.fast._dealing import dealt, n_chunks
 from vortexhub.core.vpm.kernels import GAUSSIAN_ERF, SINGULAR, pair_qh
 
 SQ2PI = sqrt(2.0 / pi)
@@ -306,24 +307,34 @@ def _n_regularised(xi, yi, zi, ai, beta, kk2, key, blk, perm, bend, bc, bs2):
     return 0
 
 
+@njit(cache=True, inline="always", fastmath=True)
+def _copy_shifted(dst, src, c):
+    """dst[t] = src[t] - c (cast to dst's dtype); loops from 0 over slices, so it vectorises."""
+    for t in range(src.shape[0]):
+        dst[t] = src[t] - c
+
+
 @njit(cache=True, inline="always")
 def _gather_row(perm, blk, bse, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, cx, cy, cz, row):
     """Copy the sources of the sorted blocks into ``row`` (9, ns) of its own dtype: positions
-    minus (cx, cy, cz), Γ, σ², 1/σ, 1/σ²."""
+    minus (cx, cy, cz), Γ, σ², 1/σ, 1/σ². Each block is a run of consecutive sources, copied
+    slice to slice (unit stride, vectorised)."""
     k = 0
     for m in range(perm.shape[0]):
         kb = blk[perm[m]]
-        for j in range(bse[kb, 0], bse[kb, 1]):
-            row[0, k] = sx[j] - cx
-            row[1, k] = sy[j] - cy
-            row[2, k] = sz[j] - cz
-            row[3, k] = sgx[j]
-            row[4, k] = sgy[j]
-            row[5, k] = sgz[j]
-            row[6, k] = ss2[j]
-            row[7, k] = sis1[j]
-            row[8, k] = sis2[j]
-            k += 1
+        j0 = bse[kb, 0]
+        j1 = bse[kb, 1]
+        k1 = k + j1 - j0
+        _copy_shifted(row[0, k:k1], sx[j0:j1], cx)
+        _copy_shifted(row[1, k:k1], sy[j0:j1], cy)
+        _copy_shifted(row[2, k:k1], sz[j0:j1], cz)
+        _copy_shifted(row[3, k:k1], sgx[j0:j1], 0.0)
+        _copy_shifted(row[4, k:k1], sgy[j0:j1], 0.0)
+        _copy_shifted(row[5, k:k1], sgz[j0:j1], 0.0)
+        _copy_shifted(row[6, k:k1], ss2[j0:j1], 0.0)
+        _copy_shifted(row[7, k:k1], sis1[j0:j1], 0.0)
+        _copy_shifted(row[8, k:k1], sis2[j0:j1], 0.0)
+        k = k1
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
@@ -448,13 +459,13 @@ def p2p(kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, alpha, b
     kernel up to the last such block and with the singular one after it. Two long unit-stride
     rows per target vectorise fully, where many short runs spent most of their time in scalar
     remainders and the 12 horizontal reductions. Leaves marked singular by the traversal
-    (``-b - 1``) go to the end of the row. Leaves are dealt to the threads in strided chunks
-    (a contiguous split left one core idle ~25 % of the time).
+    (``-b - 1``) go to the end of the row. Leaves are dealt to the threads in strided runs
+    of consecutive leaves (``_dealing``).
     """
     nl = tleaves.shape[0]
-    nchunk = min(nl, 256)
+    nchunk = n_chunks(nl)
     for ch in prange(nchunk):
-        for li in range(ch, nl, nchunk):
+        for li in dealt(ch, nchunk, nl):
             if single:
                 _p2p_leaf_f32(tleaves[li], kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2,
                               sis1, sis2, alpha, beta, tstart, tcount, tcenter, scount, ptr,

@@ -21,7 +21,7 @@ import numpy as np
 
 from vortexhub.core.vpm import kernels
 from vortexhub.core.vpm._single import F32_KERNELS, F32_MIN_SIGMA
-from vortexhub.core.vpm.fast._expansion import downward, m2l, upward
+from vortexhub.core.vpm.fast._expansion import downward, m2l, m2l_f32, upward
 from vortexhub.core.vpm.fast._l2p import l2p_all
 from vortexhub.core.vpm.fast._multiindex import tables
 from vortexhub.core.vpm.fast._nearfield import p2p, source_blocks
@@ -69,6 +69,21 @@ KSIG_TOL_ALGEBRAIC = 1.0
 # With uniform cores it is not used: the leaf-level M2L it adds cost more than it saved there
 # (measured, docs/theory_fast.md).
 KFAR = 2.5
+
+
+def far_precision(accuracy, precision="auto"):
+    """``"float32"`` or ``"float64"``: the arithmetic of the M2L (``_expansion.m2l_f32``).
+
+    ``"auto"`` takes float32 when ``accuracy >= F32_MIN_ACCURACY``, as the near field does:
+    its terms are scaled per target cell to O(1), so it adds a relative error ~1e-6 (measured,
+    docs/theory_fast.md) for any kernel and units. The multipoles, locals and L2P stay float64.
+    ``"float32"``/``"float64"`` are taken as asked.
+    """
+    if precision not in ("auto", "float32", "float64"):
+        raise ValueError(f"precision must be 'auto', 'float32' or 'float64', got {precision!r}")
+    if precision == "auto":
+        return "float32" if float(accuracy) >= F32_MIN_ACCURACY else "float64"
+    return precision
 
 
 def near_precision(kernel_id, accuracy, precision="auto", min_sigma=1.0):
@@ -206,7 +221,8 @@ def induced_velocity_gradient_fast(targets_x, src_x, src_gamma, src_sigma, kerne
         Near-field sources are sorted in blocks of this many; the blocks beyond the
         regularisation distance of a target use the (cheaper) singular kernel [1].
     precision : {"auto", "float32", "float64"}
-        Arithmetic of the near-field rows (:func:`near_precision`; the far field is float64).
+        Arithmetic of the near-field rows (:func:`near_precision`) and of the M2L
+        (:func:`far_precision`).
     stats : dict or None
         If given, filled with counts of the tree and of the interactions.
 
@@ -236,6 +252,7 @@ def induced_velocity_gradient_fast(targets_x, src_x, src_gamma, src_sigma, kerne
             stats["t_" + name] = clock[-1] - clock[-2]
 
     single = near_prec == "float32"
+    far_single = far_precision(accuracy, precision) == "float32"
     kfar = KFAR if single and kid == kernels.GAUSSIAN_ERF else None
     plan = _Plan(tx, sx, ssig, tsig, kid, accuracy, int(leaf_size), kfar)
     lap("plan")
@@ -247,8 +264,12 @@ def induced_velocity_gradient_fast(targets_x, src_x, src_gamma, src_sigma, kerne
                    tab["mono"], tab["sh_i"], tab["sh_c"], nt)
     lap("upward")
     local = np.zeros((t.n_cells, nt, 3))
-    m2l(t.center, s.center, mpole, local, plan.far_ptr, plan.far_src, tab["rec"], tab["deg"],
-        tab["m2l_i"], tab["m2l_c"], tab["m2l_kptr"], nt)
+    if far_single:
+        m2l_f32(t.center, s.center, mpole, local, plan.far_ptr, plan.far_src, tab["rec"],
+                tab["deg"], tab["m2l_i"], tab["m2l_c"].astype(np.float32), tab["m2l_kptr"], nt)
+    else:
+        m2l(t.center, s.center, mpole, local, plan.far_ptr, plan.far_src, tab["rec"],
+            tab["deg"], tab["m2l_i"], tab["m2l_c"], tab["m2l_kptr"], nt)
     lap("m2l")
     del mpole
     downward(local, t.parent, t.center, tab["mono"], tab["sh_i"], tab["sh_c"], nt)
@@ -279,7 +300,8 @@ def induced_velocity_gradient_fast(targets_x, src_x, src_gamma, src_sigma, kerne
         stats.update(p=plan.p, theta=plan.theta, k_sigma=plan.ksig, n_src_cells=s.n_cells,
                      n_tgt_cells=t.n_cells, n_far=plan.n_far, n_near_pairs=plan.n_near_pairs,
                      n_near_singular=plan.n_near_singular, n_corr_pairs=plan.n_corr_pairs,
-                     k_far=plan.kfar, near_precision=near_prec)
+                     k_far=plan.kfar, near_precision=near_prec,
+                     far_precision="float32" if far_single else "float64")
     return out_u, out_J
 
 
