@@ -14,12 +14,19 @@ targets.
 Flop count per pair, counted from the code of ``direct._make_uj``/``_make_u`` and
 ``kernels.pair_qh``/``pair_q`` (add, mul, compare/select = 1, FMA = 2, sqrt and division = 1):
 
-- gaussian_erf: u + ∇u 170 flops (pair loop 48, kernel 122), u only 136
-- gaussian:     u + ∇u 159, u only 94
+- gaussian_erf: u + ∇u 179 flops (pair loop 48, kernel 131), u only 145
+- gaussian:     u + ∇u 168, u only 100
 - singular:     u + ∇u 56, u only 28
 - winckelmans:  u + ∇u 69, u only 34
-- float32 rows (``core/vpm/_single.py``): gaussian_erf u + ∇u 164 (row 63, kernel 101),
-  singular 64
+- float32 rows (``core/vpm/_single.py``): gaussian_erf u + ∇u 175 (row 63, kernel 112),
+  singular 64.
+
+The polynomials (exp, erfcx, the small-ρ series) are evaluated by Estrin's scheme since
+2026-12-18 (``_approx._estrin16``, ``_single._estrin8``/``_estrin6``): x², x⁴, x⁸ and a chain
+four multiply-adds deep instead of Horner's up to 14, for 3 more flops per polynomial (2 for
+the float32 exp of degree 6). The Horner chains were latency-bound: the float64 u + ∇u rate
+rose 17 % with it, the float32 row's 15 % on one core (5.2 -> 4.4 ns per pair). With Horner's
+rule the counts were gaussian_erf 170 / 136, gaussian 159 / 94, float32 gaussian_erf 164.
 
 Roofline: the FP64 peak of this machine is measured at the start (``fp64_peak``: numpy's
 float64 matmul, OpenBLAS dgemm 2000³, one thread and all threads, best of 3) and printed next
@@ -41,9 +48,9 @@ from vortexhub.core.vpm import direct
 from vortexhub.core.vpm.fast import fmm
 from vortexhub.core.vpm.kernels import KERNEL_IDS
 
-FLOPS = {"gaussian_erf": (170, 136), "singular": (56, 28), "winckelmans": (69, 34),
-         "gaussian": (159, 94)}
-FLOPS_F32 = {"gaussian_erf": 164, "singular": 64}
+FLOPS = {"gaussian_erf": (179, 145), "singular": (56, 28), "winckelmans": (69, 34),
+         "gaussian": (168, 100)}
+FLOPS_F32 = {"gaussian_erf": 175, "singular": 64}
 
 
 def fp64_peak(n: int = 2000, repeat: int = 3) -> tuple[float, float, int]:

@@ -90,19 +90,30 @@ RHO2_SMALL = F32(RHO2_SERIES_MAX)
 
 
 @njit(cache=True, inline="always", fastmath=True, error_model="numpy")
+def _estrin8(x, c0, c1, c2, c3, c4, c5, c6, c7, c8):
+    """c0 + c1 x + ... + c8 x⁸ by Estrin's scheme: four dependent multiply-adds deep instead
+    of Horner's eight, so that the pair loops, which chain several polynomials per pair, are
+    not bound by their latency (3 more operations)."""
+    x2 = x * x
+    x4 = x2 * x2
+    return ((c0 + c1 * x) + (c2 + c3 * x) * x2) + ((c4 + c5 * x) + (c6 + c7 * x) * x2) * x4 \
+        + c8 * (x4 * x4)
+
+
+@njit(cache=True, inline="always", fastmath=True, error_model="numpy")
+def _estrin6(x, c0, c1, c2, c3, c4, c5, c6):
+    """c0 + c1 x + ... + c6 x⁶ by Estrin's scheme (see ``_estrin8``)."""
+    x2 = x * x
+    return ((c0 + c1 * x) + (c2 + c3 * x) * x2) + ((c4 + c5 * x) + c6 * x2) * (x2 * x2)
+
+
+@njit(cache=True, inline="always", fastmath=True, error_model="numpy")
 def exp_f32(x):
     """exp(x) in float32 for x in [-87, 0] (relative error < 2e-7 on [-30, 0], where the kernel
     uses it, and < 4e-7 down to -87, from the float32 rounding of x - n ln2)."""
     n = np.floor(x * LOG2E + HALF)
     r = (x - n * LN2) * INV_EXP_HALF
-    p = E6
-    p = p * r + E5
-    p = p * r + E4
-    p = p * r + E3
-    p = p * r + E2
-    p = p * r + E1
-    p = p * r + E0
-    return p * _pow2(n)
+    return _estrin6(r, E0, E1, E2, E3, E4, E5, E6) * _pow2(n)
 
 
 @njit(cache=True, inline="always", fastmath=True, error_model="numpy")
@@ -118,31 +129,14 @@ def _erf_tail_f32(rho2):
     rr = min(rho2, RHO2_EXP_MAX)
     e = exp_f32(-HALF * rr)
     e = e if rho2 < RHO2_EXP_MAX else ZERO
-    p = X8
-    p = p * t + X7
-    p = p * t + X6
-    p = p * t + X5
-    p = p * t + X4
-    p = p * t + X3
-    p = p * t + X2
-    p = p * t + X1
-    p = p * t + X0
+    p = _estrin8(t, X0, X1, X2, X3, X4, X5, X6, X7, X8)
     return rho, inv_rho, e, e * (p + SQ2PI * rho)
 
 
 @njit(cache=True, inline="always", fastmath=True, error_model="numpy")
 def _g_small(s):
     """G below ρ² = 2: the degree-8 fit of its Taylor series, at s = (ρ² - G_MID)/G_HALF."""
-    g3 = G8
-    g3 = g3 * s + G7
-    g3 = g3 * s + G6
-    g3 = g3 * s + G5
-    g3 = g3 * s + G4
-    g3 = g3 * s + G3
-    g3 = g3 * s + G2
-    g3 = g3 * s + G1
-    g3 = g3 * s + G0
-    return g3
+    return _estrin8(s, G0, G1, G2, G3, G4, G5, G6, G7, G8)
 
 
 @njit(cache=True, inline="always", fastmath=True, error_model="numpy")
@@ -156,15 +150,7 @@ def erf_gh_f32(rho2):
     h_big = (SQ2PI * rho2 * rho * e - THREE * g) * ir3 * ir2
     s = (rho2 - G_MID) * INV_G_HALF
     g3 = _g_small(s)
-    hs = H8
-    hs = hs * s + H7
-    hs = hs * s + H6
-    hs = hs * s + H5
-    hs = hs * s + H4
-    hs = hs * s + H3
-    hs = hs * s + H2
-    hs = hs * s + H1
-    hs = hs * s + H0
+    hs = _estrin8(s, H0, H1, H2, H3, H4, H5, H6, H7, H8)
     small = rho2 < RHO2_SMALL
     return (g3 if small else g3_big), (hs if small else h_big)
 

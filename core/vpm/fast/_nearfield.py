@@ -21,6 +21,7 @@ from math import erfc, exp, factorial, pi, sqrt
 import numpy as np
 from numba import njit, prange
 
+from vortexhub.core.vpm._approx import _estrin16
 from vortexhub.core.vpm._single import (
     add_terms,
     pair_terms,
@@ -53,6 +54,10 @@ def _fit_erfcx(deg=12, n=4000):
 
 
 _ERFCX = _fit_erfcx()
+# the three polynomials as 16-tuples (low first, zero-padded) for ``_approx._estrin16``
+_ERFCX16 = tuple(float(c) for c in _ERFCX) + (0.0,) * (16 - _ERFCX.size)
+_G3S16 = tuple(float(c) for c in _G3S) + (0.0,) * (16 - _G3S.size)
+_HS16 = tuple(float(c) for c in _HS) + (0.0,) * (16 - _HS.size)
 
 
 @njit(cache=True, inline="always", fastmath=True, error_model="numpy")
@@ -77,48 +82,14 @@ def _erf_fh(rho2, is1, is2):
     e = e * e
     ee = e if rho2 < 64.0 else 0.0
     uu = (t - _TM) * _ITH
-    pe = _ERFCX[12]
-    pe = pe * uu + _ERFCX[11]
-    pe = pe * uu + _ERFCX[10]
-    pe = pe * uu + _ERFCX[9]
-    pe = pe * uu + _ERFCX[8]
-    pe = pe * uu + _ERFCX[7]
-    pe = pe * uu + _ERFCX[6]
-    pe = pe * uu + _ERFCX[5]
-    pe = pe * uu + _ERFCX[4]
-    pe = pe * uu + _ERFCX[3]
-    pe = pe * uu + _ERFCX[2]
-    pe = pe * uu + _ERFCX[1]
-    pe = pe * uu + _ERFCX[0]
+    pe = _estrin16(uu, _ERFCX16)
     g = 1.0 - ee * (pe + SQ2PI * rho)
     ir2 = inv_rho * inv_rho
     ir3 = ir2 * inv_rho
     g3l = g * ir3
     hl = (SQ2PI * rho2 * rho * ee - 3.0 * g) * ir3 * ir2
-    g3s = _G3S[11]
-    g3s = g3s * rho2 + _G3S[10]
-    g3s = g3s * rho2 + _G3S[9]
-    g3s = g3s * rho2 + _G3S[8]
-    g3s = g3s * rho2 + _G3S[7]
-    g3s = g3s * rho2 + _G3S[6]
-    g3s = g3s * rho2 + _G3S[5]
-    g3s = g3s * rho2 + _G3S[4]
-    g3s = g3s * rho2 + _G3S[3]
-    g3s = g3s * rho2 + _G3S[2]
-    g3s = g3s * rho2 + _G3S[1]
-    g3s = g3s * rho2 + _G3S[0]
-    hs = _HS[11]
-    hs = hs * rho2 + _HS[10]
-    hs = hs * rho2 + _HS[9]
-    hs = hs * rho2 + _HS[8]
-    hs = hs * rho2 + _HS[7]
-    hs = hs * rho2 + _HS[6]
-    hs = hs * rho2 + _HS[5]
-    hs = hs * rho2 + _HS[4]
-    hs = hs * rho2 + _HS[3]
-    hs = hs * rho2 + _HS[2]
-    hs = hs * rho2 + _HS[1]
-    hs = hs * rho2 + _HS[0]
+    g3s = _estrin16(rho2, _G3S16)
+    hs = _estrin16(rho2, _HS16)
     small = rho2 < 1.0
     g3 = g3s if small else g3l
     hh = hs if small else hl
