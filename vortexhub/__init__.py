@@ -27,6 +27,10 @@ try:
 except PackageNotFoundError:  # pragma: no cover - running from a bare checkout
     __version__ = "0.0.0"
 
+from vortexhub.numba_cache import use_source_keyed_cache  # noqa: E402
+
+use_source_keyed_cache()  # before any numba function is defined (vortexhub/numba_cache.py)
+
 from vortexhub.core.config import ConfigError, Scenario, load_scenario  # noqa: E402
 from vortexhub.rundir import RunResult  # noqa: E402
 from vortexhub.runner import check, run  # noqa: E402
