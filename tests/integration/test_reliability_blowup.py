@@ -152,12 +152,16 @@ def test_without_the_bound_the_ring_runs_on_to_absurd_strengths(tmp_path):
 
 def test_the_bound_restarts_with_the_field(tmp_path):
     """Its running mean is in the field's meta, so the checkpoint carries it: the ring
-    resumed from tick 10 stops at the same step with the same message (reference: the
-    uninterrupted run, exact string)."""
+    resumed from its last checkpoint stops at the same step with the same message (reference:
+    the uninterrupted run, exact string). Which checkpoint that is follows the (chaotic) step
+    of the blow-up: tick 10 for step 13, tick 15 for step 17 (after the float32 M2L)."""
     first = run_cli(tmp_path, "vortex_ring", 30, RING, "run")
     assert run_cli(tmp_path, "vortex_ring", 30, RING, "ckpt", "--checkpoint-every",
                    "5")["exit_code"] == 1
     resumed = CliRunner().invoke(app, ["resume", str(tmp_path / "ckpt"), "-q"])
     assert resumed.exit_code == 1, resumed.output
-    again = json.loads((tmp_path / "ckpt-from-10" / "summary.json").read_text())
+    resumed_dirs = sorted(tmp_path.glob("ckpt-from-*"))
+    assert len(resumed_dirs) == 1, resumed_dirs
+    assert int(resumed_dirs[0].name.rsplit("-", 1)[1]) % 5 == 0  # a checkpoint tick
+    again = json.loads((resumed_dirs[0] / "summary.json").read_text())
     assert again["plugins"]["aero"]["message"] == first["plugins"]["aero"]["message"]
