@@ -43,11 +43,14 @@ class EvaluatorSettings(StrictModel):
         Size above which ``auto`` uses the fast evaluator; None = the measured default.
 
     precision : {"auto", "float64", "float32"}
-        Arithmetic of the pair loops (the FMM's far field is always float64). ``auto``: the
-        direct sum in float64 (it is the exact reference), the FMM's near field in float32 for
-        the Gaussian-erf kernel when ``accuracy >= 1e-4`` (it adds ~1e-7 relative error;
-        ``vortexhub.core.vpm.fast.fmm.near_precision``), and so the direct sums of probes (the
-        velocity at the lattice's and blades' points; ~1e-6, ``mode`` ``auto`` or ``fast``:
+        Arithmetic of the pair loops and of the FMM's M2L (its multipoles, locals and L2P
+        are always float64). ``auto``: the direct sum in float64 (it is the exact reference),
+        the FMM's near field in float32 for the Gaussian-erf kernel when ``accuracy >= 1e-4``
+        (it adds ~1e-7 relative error; ``vortexhub.core.vpm.fast.fmm.near_precision``), its
+        M2L in float32 at the same accuracies for every kernel (terms scaled per target cell;
+        ~1e-6 in the local coefficients, ``fmm.far_precision``), and so the direct sums of
+        probes (the velocity at the lattice's and blades' points; ~1e-6, ``mode`` ``auto`` or
+        ``fast``:
         ``vortexhub.core.vpm.evaluate.direct_precision``). ``float32`` (Gaussian-erf and singular
         kernels only): both in float32, about 2.7x the direct pair rate on AVX2, relative error
         ~1e-6 (erf; singular ~1e-5 from its close pairs). See docs/theory_fast.md.

@@ -17,8 +17,9 @@ the choice between the O(N²) direct sum (``vortexhub.core.vpm.direct``) and the
   trees over the whole field; above that the rules above apply.
 
 ``precision`` picks the pair loops' arithmetic: ``auto`` = direct in float64 (probes outside
-``mode: direct`` as the FMM near field: :func:`direct_precision`), the FMM near field as
-``vortexhub.core.vpm.fast.fmm.near_precision`` decides; ``float64``/``float32`` for both.
+``mode: direct`` as the FMM near field: :func:`direct_precision`), the FMM near field and its
+M2L as ``vortexhub.core.vpm.fast.fmm.near_precision`` and ``far_precision`` decide;
+``float64``/``float32`` for all of them.
 """
 
 from __future__ import annotations
