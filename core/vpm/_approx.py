@@ -1,9 +1,10 @@
 """Branch-free polynomial approximations used inside the pair loops (exp, erfcx, small-ρ series).
 
-Every function here is straight-line floating-point code (Horner chains, one integer bit-trick
-for 2**n) so that LLVM vectorises the pair loops that inline it. The coefficients were generated
-offline (Taylor series, or interpolation at Chebyshev nodes against scipy.special), as stated
-next to each function with its relative accuracy over the range where it is used (checked by
+Every function here is straight-line floating-point code (polynomials by Estrin's scheme,
+``_estrin16``; one integer bit-trick for 2**n) so that LLVM vectorises the pair loops that
+inline it. The coefficients were generated offline (Taylor series, or interpolation at
+Chebyshev nodes against scipy.special), as stated next to each function with its relative
+accuracy over the range where it is used (checked by
 ``tests/unit/test_vpm_kernels.py`` against ``math``/``scipy``).
 """
 
