@@ -74,7 +74,8 @@ def test_float32_m2l_locals_match_float64(scale, accuracy):
     tab = tables(plan.p)
     nt = tab["nt"]
     mpole = upward(src.x, np.ascontiguousarray(g[src.order]), src.start, src.count, src.child0,
-                   src.nchild, src.center, src.leaves, tab["mono"], tab["sh_i"], tab["sh_c"], nt)
+                   src.nchild, src.center, src.leaves, src.level_start, tab["mono"], tab["sh_i"],
+                   tab["sh_c"], nt)
     local64 = np.zeros((tgt.n_cells, nt, 3))
     local32 = np.zeros_like(local64)
     common = (plan.far_ptr, plan.far_src, tab["rec"], tab["deg"], tab["m2l_i"])

@@ -11,6 +11,7 @@ import numpy as np
 from numba import njit, prange
 
 from vortexhub.core.vpm.fast._dealing import dealt, n_chunks
+from vortexhub.core.vpm.fast._l2p import monomial_lanes
 
 
 @njit(cache=True, inline="always")
@@ -36,49 +37,61 @@ def _taylor(r0, r1, r2, rec, deg, out):
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def upward(x, gam, start, count, child0, nchild, center, leaves, mono, sh_i, sh_c, nt):
-    """P2M at the leaves (parallel), then M2M to the parents in reverse breadth-first order.
+def upward(x, gam, start, count, child0, nchild, center, leaves, level_start, mono, sh_i, sh_c,
+           nt):
+    """P2M at the leaves (parallel), then M2M to the parents level by level (parallel).
 
     Returns the multipoles ``M`` (ncell, nt, 3).
     """
     nc = start.shape[0]
     M = np.zeros((nc, nt, 3))
     nl = leaves.shape[0]
-    nchunk = min(nl, 256)
+    g0 = np.ascontiguousarray(gam[:, 0])
+    g1 = np.ascontiguousarray(gam[:, 1])
+    g2 = np.ascontiguousarray(gam[:, 2])
+    nmax = 1
+    for li in range(nl):
+        nmax = max(nmax, count[leaves[li]])
+    nchunk = n_chunks(nl)
     for ch in prange(nchunk):
-        w = np.empty(nt + 1)
-        w[nt] = 0.0
-        for li in range(ch, nl, nchunk):
+        W = np.zeros((nt, nmax))
+        for li in dealt(ch, nchunk, nl):
+            # the leaf's points as lanes: monomials row by row, then one dot product over
+            # the lanes per multipole coefficient (0.28 -> 0.12 s at 1M, against a point at
+            # a time accumulating into M's rows)
             c = leaves[li]
-            for i in range(start[c], start[c] + count[c]):
-                _monomials(x[i, 0] - center[c, 0], x[i, 1] - center[c, 1],
-                           x[i, 2] - center[c, 2], mono, w)
-                g0 = gam[i, 0]
-                g1 = gam[i, 1]
-                g2 = gam[i, 2]
-                for t in range(nt):
-                    M[c, t, 0] += g0 * w[t]
-                    M[c, t, 1] += g1 * w[t]
-                    M[c, t, 2] += g2 * w[t]
-    _m2m_all(M, child0, nchild, center, mono, sh_i, sh_c, nt)
+            i0 = start[c]
+            n = count[c]
+            monomial_lanes(W, x, i0, n, center[c], mono)
+            for t in range(nt):
+                m0, m1, m2 = _dot3(W[t], g0[i0:i0 + n], g1[i0:i0 + n], g2[i0:i0 + n], n)
+                M[c, t, 0] = m0
+                M[c, t, 1] = m1
+                M[c, t, 2] = m2
+    _m2m_all(M, child0, nchild, center, level_start, mono, sh_i, sh_c, nt)
     return M
 
 
-@njit(cache=True, fastmath=True)
-def _m2m_all(M, child0, nchild, center, mono, sh_i, sh_c, nt):
-    w = np.empty(nt + 1)
-    w[nt] = 0.0
-    for c in range(M.shape[0] - 1, -1, -1):  # children have larger indices than parents
-        for k in range(child0[c], child0[c] + nchild[c]):
-            _monomials(center[k, 0] - center[c, 0], center[k, 1] - center[c, 1],
-                       center[k, 2] - center[c, 2], mono, w)
-            for r in range(sh_i.shape[0]):
-                big = sh_i[r, 0]
-                f = sh_c[r] * w[sh_i[r, 2]]
-                sm = sh_i[r, 1]
-                M[c, big, 0] += f * M[k, sm, 0]
-                M[c, big, 1] += f * M[k, sm, 1]
-                M[c, big, 2] += f * M[k, sm, 2]
+@njit(cache=True, parallel=True, fastmath=True)
+def _m2m_all(M, child0, nchild, center, level_start, mono, sh_i, sh_c, nt):
+    """M2M from the children to every parent, a level at a time from the deepest (the cells
+    of a level are contiguous and their children lie one level down), the parents of a level
+    in parallel: each writes its own multipoles only."""
+    for lev in range(level_start.shape[0] - 3, -1, -1):
+        c0 = level_start[lev]
+        for c in prange(c0, level_start[lev + 1]):
+            w = np.empty(nt + 1)
+            w[nt] = 0.0
+            for k in range(child0[c], child0[c] + nchild[c]):
+                _monomials(center[k, 0] - center[c, 0], center[k, 1] - center[c, 1],
+                           center[k, 2] - center[c, 2], mono, w)
+                for r in range(sh_i.shape[0]):
+                    big = sh_i[r, 0]
+                    f = sh_c[r] * w[sh_i[r, 2]]
+                    sm = sh_i[r, 1]
+                    M[c, big, 0] += f * M[k, sm, 0]
+                    M[c, big, 1] += f * M[k, sm, 1]
+                    M[c, big, 2] += f * M[k, sm, 2]
 
 
 @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
@@ -157,22 +170,24 @@ def _dot3(a, m0, m1, m2, nb):
     return d0, d1, d2
 
 
-@njit(cache=True, fastmath=True)
-def downward(L, parent, center, mono, sh_i, sh_c, nt):
-    """L2L from every parent to its children, in breadth-first order (parents first)."""
-    w = np.empty(nt + 1)
-    w[nt] = 0.0
-    for c in range(1, L.shape[0]):
-        pa = parent[c]
-        _monomials(center[c, 0] - center[pa, 0], center[c, 1] - center[pa, 1],
-                   center[c, 2] - center[pa, 2], mono, w)
-        for r in range(sh_i.shape[0]):
-            big = sh_i[r, 0]
-            sm = sh_i[r, 1]
-            f = sh_c[r] * w[sh_i[r, 2]]
-            L[c, sm, 0] += f * L[pa, big, 0]
-            L[c, sm, 1] += f * L[pa, big, 1]
-            L[c, sm, 2] += f * L[pa, big, 2]
+@njit(cache=True, parallel=True, fastmath=True)
+def downward(L, parent, center, level_start, mono, sh_i, sh_c, nt):
+    """L2L from every parent to its children, a level at a time from the root (parents
+    first), the cells of a level in parallel: each writes its own locals only."""
+    for lev in range(1, level_start.shape[0] - 1):
+        for c in prange(level_start[lev], level_start[lev + 1]):
+            w = np.empty(nt + 1)
+            w[nt] = 0.0
+            pa = parent[c]
+            _monomials(center[c, 0] - center[pa, 0], center[c, 1] - center[pa, 1],
+                       center[c, 2] - center[pa, 2], mono, w)
+            for r in range(sh_i.shape[0]):
+                big = sh_i[r, 0]
+                sm = sh_i[r, 1]
+                f = sh_c[r] * w[sh_i[r, 2]]
+                L[c, sm, 0] += f * L[pa, big, 0]
+                L[c, sm, 1] += f * L[pa, big, 1]
+                L[c, sm, 2] += f * L[pa, big, 2]
 
 
 @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")

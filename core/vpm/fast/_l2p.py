@@ -34,22 +34,29 @@ def _apply_table(out, rows_i, rows_c, W, L, c, n):
         _axpy(out[a, 2], f * L[c, k, 2], w, n)
 
 
-@njit(cache=True, fastmath=True)
-def _l2p_leaf(L, c, tx, i0, n, tcenter, mono, gr_i, gr_c, he_i, he_c, W, G, H, u, J):
-    """u and J (M, 9) += the local expansion of leaf ``c`` at its targets i0 .. i0 + n."""
+@njit(cache=True, inline="always", fastmath=True)
+def monomial_lanes(W, x, i0, n, center, mono):
+    """W[t, lane] = (x[i0 + lane] - center)^(multi-index t) for the points i0 .. i0 + n, row by
+    row (each row one multiply over the lanes); the points of one leaf as lanes (L2P, P2M)."""
     for lane in range(n):
         W[0, lane] = 1.0
-    hx = tx[i0:i0 + n, 0]
-    hy = tx[i0:i0 + n, 1]
-    hz = tx[i0:i0 + n, 2]
+    hx = x[i0:i0 + n, 0]
+    hy = x[i0:i0 + n, 1]
+    hz = x[i0:i0 + n, 2]
     for t in range(1, mono.shape[0]):
         src = W[mono[t, 0]]
         dst = W[t]
         a = mono[t, 1]
-        ca = tcenter[c, a]
+        ca = center[a]
         h = hx if a == 0 else (hy if a == 1 else hz)
         for lane in range(n):
             dst[lane] = src[lane] * (h[lane] - ca)
+
+
+@njit(cache=True, fastmath=True)
+def _l2p_leaf(L, c, tx, i0, n, tcenter, mono, gr_i, gr_c, he_i, he_c, W, G, H, u, J):
+    """u and J (M, 9) += the local expansion of leaf ``c`` at its targets i0 .. i0 + n."""
+    monomial_lanes(W, tx, i0, n, tcenter[c], mono)
     _apply_table(G, gr_i, gr_c, W, L, c, n)
     _apply_table(H, he_i, he_c, W, L, c, n)
     # G[b, comp] = d_b phi_comp, H[pair, comp] (pairs xx yy zz xy xz yz)

@@ -261,7 +261,7 @@ def induced_velocity_gradient_fast(targets_x, src_x, src_gamma, src_sigma, kerne
     nt = tab["nt"]
     gs = np.ascontiguousarray(gam[s.order])
     mpole = upward(s.x, gs, s.start, s.count, s.child0, s.nchild, s.center, s.leaves,
-                   tab["mono"], tab["sh_i"], tab["sh_c"], nt)
+                   s.level_start, tab["mono"], tab["sh_i"], tab["sh_c"], nt)
     lap("upward")
     local = np.zeros((t.n_cells, nt, 3))
     if far_single:
@@ -272,7 +272,7 @@ def induced_velocity_gradient_fast(targets_x, src_x, src_gamma, src_sigma, kerne
             tab["deg"], tab["m2l_i"], tab["m2l_c"], tab["m2l_kptr"], nt)
     lap("m2l")
     del mpole
-    downward(local, t.parent, t.center, tab["mono"], tab["sh_i"], tab["sh_c"], nt)
+    downward(local, t.parent, t.center, t.level_start, tab["mono"], tab["sh_i"], tab["sh_c"], nt)
     u_s = np.zeros((m, 3))
     j_s = np.zeros((m, 9))
     l2p_all(local, t.x, t.leaves, t.start, t.count, t.center, tab["mono"], tab["gr_i"],
