@@ -57,8 +57,8 @@ def upward(x, gam, start, count, child0, nchild, center, leaves, level_start, mo
         W = np.zeros((nt, nmax))
         for li in dealt(ch, nchunk, nl):
             # the leaf's points as lanes: monomials row by row, then one dot product over
-            # the lanes per multipole coefficient (0.28 -> 0.12 s at 1M, against a point at
-            # a time accumulating into M's rows)
+            # the lanes per multipole coefficient (the whole upward pass 0.275 -> 0.24 s at
+            # 1M, against a point at a time accumulating into M's rows)
             c = leaves[li]
             i0 = start[c]
             n = count[c]
