@@ -4,7 +4,7 @@ Runs in turn, each as its own process with its output passed through:
 
 1. ``engine_step.py --baseline`` (the swept wing's RK3 engine step per 1000 particles at 10k,
    20k, 40k, beside the numerics the issue started from; the lattice solve's share),
-2. ``vpm_fast.py`` at 1M wake particles, accuracy 1e-3 (no reference, no crossover),
+2. ``vpm_fast.py`` at 1M wake particles, accuracy 1e-3 (best of 3; no reference, no crossover),
 3. ``vpm_direct.py`` at 20k (the float64 kernel against the FP64 peak measured in the run),
 4. ``dust_weber.py`` (one engine step against DUST's at 10k and 20k particles), when DUST's
    binaries are given (``--dust-bin DIR`` or ``$DUST_BIN``; the recipe is in that script),
@@ -136,7 +136,8 @@ def main(argv: list[str] | None = None) -> None:
         figs["engine"] = engine_figures(run("engine_step.py", ["--baseline"]))
     if "fast" not in a.skip:
         figs["fast"] = fast_figures(run("vpm_fast.py", [
-            "--sizes", "1000000", "--accuracy", "1e-3", "--no-reference", "--no-crossover"]))
+            "--sizes", "1000000", "--accuracy", "1e-3", "--no-reference", "--no-crossover",
+            "--repeat", "3"]))
     if "direct" not in a.skip:
         figs["direct"] = direct_figures(run("vpm_direct.py", ["--n", "20000"]))
     if "dust" not in a.skip and a.dust_bin:

@@ -149,6 +149,10 @@ def main():
     # warm up (numba compilation) outside the timings
     xw, gw, sw = wake_cloud(3000, seed=2)
     induced_velocity_gradient_fast(xw, xw, gw, sw, GAUSSIAN_ERF, accuracy=args.accuracy)
+    # leaves of 2: a tree of more than _traverse.THREADED_MIN_CELLS cells, so that the threaded
+    # traversal is compiled (or loaded from the cache) here and not in the first timed call
+    induced_velocity_gradient_fast(xw, xw, gw, sw, GAUSSIAN_ERF, accuracy=args.accuracy,
+                                   leaf_size=2)
     direct(xw[:10], xw, gw, sw, GAUSSIAN_ERF)
     if not args.no_reference:
         induced_velocity_gradient_fmm3d(xw, xw, gw, sw, GAUSSIAN_ERF, eps=args.eps_ref)
