@@ -285,6 +285,19 @@ def _f32_sources(src_x, src_gamma, src_sigma, kid, target_sigma):
             (1.0 / src_sigma).astype(np.float32), (1.0 / s2).astype(np.float32))
 
 
+def _f32_inputs(targets_x, src_x, src_gamma, src_sigma, kernel_id, target_sigma, out_u, out_J,
+                want_J):
+    """The checked inputs of the float32 loops (``_uj_f32``, ``_u_f32``): the targets' Morton
+    order, targets, their σ² (zeros for the source rule), sources, the float32 source columns,
+    whether the kernel is Gaussian-erf, whether the core rule is pairwise, and the outputs."""
+    tx, sx, gam, sig, tsig, kid, out_u, out_J = checked(
+        targets_x, src_x, src_gamma, src_sigma, kernel_id, target_sigma, out_u, out_J, want_J)
+    cols = _f32_sources(sx, gam, sig, kid, tsig)
+    order = np.argsort(morton_keys(tx), kind="stable") if len(tx) else np.zeros(0, np.int64)
+    ts2 = np.zeros(len(tx)) if tsig is None else tsig * tsig
+    return order, tx, ts2, sx, cols, kid == GAUSSIAN_ERF, tsig is not None, out_u, out_J
+
+
 def _check_precision(precision):
     if precision not in PRECISIONS:
         raise ValueError(f"precision must be one of {PRECISIONS}, got {precision!r}")
@@ -337,13 +350,10 @@ def induced_velocity_gradient(targets_x, src_x, src_gamma, src_sigma, kernel_id,
     """
     _check_precision(precision)
     if precision == "float32":
-        tx, sx, gam, sig, tsig, kid, out_u, out_J = checked(
+        order, tx, ts2, sx, cols, erf, pairwise, out_u, out_J = _f32_inputs(
             targets_x, src_x, src_gamma, src_sigma, kernel_id, target_sigma, out_u, out_J, True)
-        cols = _f32_sources(sx, gam, sig, kid, tsig)
-        order = np.argsort(morton_keys(tx), kind="stable") if len(tx) else np.zeros(0, np.int64)
-        ts2 = np.zeros(len(tx)) if tsig is None else tsig * tsig
-        _uj_f32(order, tx, ts2, sx, *cols, kid == GAUSSIAN_ERF, tsig is not None,
-                bool(skip_self), bool(accumulate), out_u, out_J)
+        _uj_f32(order, tx, ts2, sx, *cols, erf, pairwise, bool(skip_self), bool(accumulate),
+                out_u, out_J)
         return out_u, out_J
     t, tsig, src, kid, out_u, out_J = _prepare(targets_x, src_x, src_gamma, src_sigma,
                                                kernel_id, target_sigma, out_u, out_J, True)
@@ -367,13 +377,9 @@ def induced_velocity(targets_x, src_x, src_gamma, src_sigma, kernel_id, target_s
     """
     _check_precision(precision)
     if precision == "float32":
-        tx, sx, gam, sig, tsig, kid, out_u, _ = checked(
+        order, tx, ts2, sx, cols, erf, pairwise, out_u, _ = _f32_inputs(
             targets_x, src_x, src_gamma, src_sigma, kernel_id, target_sigma, out_u, None, False)
-        cols = _f32_sources(sx, gam, sig, kid, tsig)
-        order = np.argsort(morton_keys(tx), kind="stable") if len(tx) else np.zeros(0, np.int64)
-        ts2 = np.zeros(len(tx)) if tsig is None else tsig * tsig
-        _u_f32(order, tx, ts2, sx, *cols, kid == GAUSSIAN_ERF, tsig is not None,
-               bool(accumulate), out_u)
+        _u_f32(order, tx, ts2, sx, *cols, erf, pairwise, bool(accumulate), out_u)
         return out_u
     t, tsig, src, kid, out_u, _ = _prepare(targets_x, src_x, src_gamma, src_sigma, kernel_id,
                                            target_sigma, out_u, None, False)
