@@ -80,7 +80,7 @@ def test_float32_m2l_locals_match_float64(scale, accuracy):
     local32 = np.zeros_like(local64)
     common = (plan.far_ptr, plan.far_src, tab["rec"], tab["deg"], tab["m2l_i"])
     m2l(tgt.center, src.center, mpole, local64, *common, tab["m2l_c"], tab["m2l_kptr"], nt)
-    m2l_f32(tgt.center, src.center, mpole, local32, *common, tab["m2l_c"].astype(np.float32),
+    m2l_f32(tgt.center, src.center, mpole, local32, *common, tab["m2l_c32"],
             tab["m2l_kptr"], nt)
     assert plan.n_far > 10 * x.shape[0]
     for degree in range(plan.p + 1):

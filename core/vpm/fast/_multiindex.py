@@ -113,6 +113,7 @@ def tables(p):
         "rec": rec,
         "m2l_i": np.array(m2l_i, dtype=np.int64),
         "m2l_c": np.array(m2l_c),
+        "m2l_c32": np.array(m2l_c, dtype=np.float32),  # for the float32 M2L
         "m2l_kptr": np.searchsorted(np.array(m2l_i, dtype=np.int64)[:, 0], np.arange(nt + 1)),
         "sh_i": np.array(sh_i, dtype=np.int64),
         "sh_c": np.array(sh_c),

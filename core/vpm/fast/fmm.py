@@ -266,7 +266,7 @@ def induced_velocity_gradient_fast(targets_x, src_x, src_gamma, src_sigma, kerne
     local = np.zeros((t.n_cells, nt, 3))
     if far_single:
         m2l_f32(t.center, s.center, mpole, local, plan.far_ptr, plan.far_src, tab["rec"],
-                tab["deg"], tab["m2l_i"], tab["m2l_c"].astype(np.float32), tab["m2l_kptr"], nt)
+                tab["deg"], tab["m2l_i"], tab["m2l_c32"], tab["m2l_kptr"], nt)
     else:
         m2l(t.center, s.center, mpole, local, plan.far_ptr, plan.far_src, tab["rec"],
             tab["deg"], tab["m2l_i"], tab["m2l_c"], tab["m2l_kptr"], nt)
