@@ -191,6 +191,23 @@ def singular_qh_f32(r2):
 # from a nearby centre (the target's block or leaf), so that float32 keeps ~1e-7 of the pair
 # distance; the 12 sums are those of ``vortexhub.core.vpm.kernels`` (u: q d x Γ; ∇u:
 # h (d x Γ) d^T + q [Γ]x), returned unscaled (the caller multiplies by -1/4π in float64).
+#
+# A row runs in chunks of ROW_CHUNK sources, each in two loops: the kernel's (q, h) of every
+# pair into a scratch (2, ROW_CHUNK) (``row_scratch``), then the sums (``sum_terms``). One fused
+# loop kept the 12 accumulators, the 3 target coordinates and the kernel's temporaries live at
+# once, more than the 16 ymm registers of AVX2, and spilled: measured on one Zen 2 core, a
+# 2322-source row of which 1871 regularised took 9.26 µs fused and 7.69 µs split (4.4 -> 3.5
+# ns per regularised pair, the singular row 1.9 -> 1.5 ns). The chunk's sources and scratch
+# stay in L1.
+
+#: sources per chunk of a row (a multiple of the 8 float32 lanes)
+ROW_CHUNK = 4096
+
+
+@njit(cache=True, inline="always")
+def row_scratch():
+    """The (q, h) scratch of one row's chunk: (2, ROW_CHUNK) float32 (one per thread)."""
+    return np.empty((2, ROW_CHUNK), F32)
 
 
 @njit(cache=True, inline="always", fastmath=True, error_model="numpy")
@@ -215,93 +232,151 @@ def add_terms(a, t):
             a[6] + t[6], a[7] + t[7], a[8] + t[8], a[9] + t[9], a[10] + t[10], a[11] + t[11])
 
 
-@njit(cache=True, fastmath=True, error_model="numpy")
-def row_erf_f32(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, j0, j1, skip,
-                pairwise):
-    """Gaussian-erf row. Core of a pair: 1/σ = ri1[j], 1/σ² = ri2[j] (source rule) or, when
-    ``pairwise``, σ² = ai + beta rs2[j]. ``skip``: zero-distance pairs give nothing.
+@njit(cache=True, inline="always", fastmath=True, error_model="numpy")
+def sum_terms(xi, yi, zi, rx, ry, rz, gx, gy, gz, qa, ha, acc):
+    """``acc`` plus the sums of the pairs of one target with sources ``r*``, Γ ``g*`` whose
+    kernel values are ``qa``, ``ha`` (equal-length slices; any float dtype, kept).
 
-    The arrays are sliced to ``j0:j1`` and the loop runs from 0: with a loop index that LLVM
-    cannot prove non-negative, numba's negative-index wraparound turns every load into a
-    scalar gather (docs/theory_fast.md).
-    """
-    a = (ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO)
-    rx, ry, rz, rgx, rgy, rgz = rx[j0:j1], ry[j0:j1], rz[j0:j1], rgx[j0:j1], rgy[j0:j1], rgz[j0:j1]
-    rs2, ri1, ri2 = rs2[j0:j1], ri1[j0:j1], ri2[j0:j1]
-    n = rx.shape[0]
-    if pairwise:
-        for j in range(n):
-            dx = xi - rx[j]
-            dy = yi - ry[j]
-            dz = zi - rz[j]
-            r2 = dx * dx + dy * dy + dz * dz
+    ``acc`` holds 11 sums: u (3) and ∇u row-major without its last entry, which is the
+    negative trace of the others' diagonal (a pair's ∇u term is trace-free: (d x Γ)·d = 0), see
+    ``full_terms``. Eleven accumulators and explicit scalars: the 12-tuple form spilled."""
+    u0, u1, u2, j0, j1, j2, j3, j4, j5, j6, j7 = acc
+    for j in range(rx.shape[0]):
+        dx = xi - rx[j]
+        dy = yi - ry[j]
+        dz = zi - rz[j]
+        q = qa[j]
+        h = ha[j]
+        gxj = gx[j]
+        gyj = gy[j]
+        gzj = gz[j]
+        cx = dy * gzj - dz * gyj
+        cy = dz * gxj - dx * gzj
+        cz = dx * gyj - dy * gxj
+        u0 += q * cx
+        u1 += q * cy
+        u2 += q * cz
+        hx = h * cx
+        hy = h * cy
+        hz = h * cz
+        j0 += hx * dx
+        j1 += hx * dy + q * gzj
+        j2 += hx * dz - q * gyj
+        j3 += hy * dx - q * gzj
+        j4 += hy * dy
+        j5 += hy * dz + q * gxj
+        j6 += hz * dx + q * gyj
+        j7 += hz * dy - q * gxj
+    return (u0, u1, u2, j0, j1, j2, j3, j4, j5, j6, j7)
+
+
+@njit(cache=True, inline="always", fastmath=True, error_model="numpy")
+def full_terms(a):
+    """The 12 sums (u, ∇u row-major) from ``sum_terms``'s 11."""
+    return (a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8], a[9], a[10], -a[3] - a[7])
+
+
+_ZERO11 = (ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO)
+
+
+@njit(cache=True, inline="always", fastmath=True, error_model="numpy")
+def _qh_erf(xi, yi, zi, ai, beta, rx, ry, rz, rs2, ri1, ri2, skip, pairwise, qa, ha, corr):
+    """(q, h) of the Gaussian-erf kernel (``corr``: minus the singular one, ρ² >= 2) for the
+    pairs of one target with equal-length source slices, into ``qa``, ``ha``."""
+    for j in range(rx.shape[0]):
+        dx = xi - rx[j]
+        dy = yi - ry[j]
+        dz = zi - rz[j]
+        r2 = dx * dx + dy * dy + dz * dz
+        if pairwise:
             is2 = ONE / (ai + beta * rs2[j])
-            gg, hh = erf_gh_f32(r2 * is2)
             is3 = is2 * np.sqrt(is2)
-            q = gg * is3
-            q = ZERO if (skip and r2 == ZERO) else q
-            a = add_terms(a, pair_terms(q, hh * is3 * is2, dx, dy, dz, rgx[j], rgy[j], rgz[j]))
-    else:
-        for j in range(n):
-            dx = xi - rx[j]
-            dy = yi - ry[j]
-            dz = zi - rz[j]
-            r2 = dx * dx + dy * dy + dz * dz
+        else:
             is2 = ri2[j]
-            gg, hh = erf_gh_f32(r2 * is2)
             is3 = is2 * ri1[j]
-            q = gg * is3
-            q = ZERO if (skip and r2 == ZERO) else q
-            a = add_terms(a, pair_terms(q, hh * is3 * is2, dx, dy, dz, rgx[j], rgy[j], rgz[j]))
-    return a
+        gg, hh = erf_dgh_f32(r2 * is2) if corr else erf_gh_f32(r2 * is2)
+        q = gg * is3
+        qa[j] = ZERO if (skip and r2 == ZERO) else q
+        ha[j] = hh * is3 * is2
 
 
-@njit(cache=True, fastmath=True, error_model="numpy")
-def row_singular_f32(xi, yi, zi, rx, ry, rz, rgx, rgy, rgz, j0, j1):
-    """Singular-kernel row (zero-distance pairs give nothing); sliced as ``row_erf_f32``."""
-    a = (ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO)
-    rx, ry, rz, rgx, rgy, rgz = rx[j0:j1], ry[j0:j1], rz[j0:j1], rgx[j0:j1], rgy[j0:j1], rgz[j0:j1]
+@njit(cache=True, inline="always", fastmath=True, error_model="numpy")
+def _qh_singular(xi, yi, zi, rx, ry, rz, qa, ha):
+    """(q, h) of the singular kernel for the pairs of one target, into ``qa``, ``ha``."""
     for j in range(rx.shape[0]):
         dx = xi - rx[j]
         dy = yi - ry[j]
         dz = zi - rz[j]
         q, h = singular_qh_f32(dx * dx + dy * dy + dz * dz)
-        a = add_terms(a, pair_terms(q, h, dx, dy, dz, rgx[j], rgy[j], rgz[j]))
-    return a
+        qa[j] = q
+        ha[j] = h
+
+
+@njit(cache=True, inline="always", fastmath=True, error_model="numpy")
+def _row(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, j0, jreg, j1, skip,
+         pairwise, scratch, corr):
+    """Chunked row: the Gaussian-erf kernel (``corr``: minus the singular one) on sources
+    j0..jreg, the singular one on jreg..j1, one sum over both."""
+    acc = _ZERO11
+    for c0 in range(j0, j1, ROW_CHUNK):
+        c1 = min(c0 + ROW_CHUNK, j1)
+        cr = max(c0, min(jreg, c1))
+        if cr > c0:
+            qa = scratch[0, :cr - c0]
+            ha = scratch[1, :cr - c0]
+            sx, sy, sz = rx[c0:cr], ry[c0:cr], rz[c0:cr]
+            if pairwise:
+                _qh_erf(xi, yi, zi, ai, beta, sx, sy, sz, rs2[c0:cr], ri1, ri2, skip, True, qa,
+                        ha, corr)
+            else:
+                _qh_erf(xi, yi, zi, ai, beta, sx, sy, sz, rs2, ri1[c0:cr], ri2[c0:cr], skip,
+                        False, qa, ha, corr)
+        if c1 > cr:
+            _qh_singular(xi, yi, zi, rx[cr:c1], ry[cr:c1], rz[cr:c1], scratch[0, cr - c0:c1 - c0],
+                         scratch[1, cr - c0:c1 - c0])
+        acc = sum_terms(xi, yi, zi, rx[c0:c1], ry[c0:c1], rz[c0:c1], rgx[c0:c1], rgy[c0:c1],
+                        rgz[c0:c1], scratch[0, :c1 - c0], scratch[1, :c1 - c0], acc)
+    return full_terms(acc)
+
+
+@njit(cache=True, fastmath=True, error_model="numpy")
+def row_erf_f32(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, j0, j1, skip,
+                pairwise, scratch):
+    """Gaussian-erf row. Core of a pair: 1/σ = ri1[j], 1/σ² = ri2[j] (source rule) or, when
+    ``pairwise``, σ² = ai + beta rs2[j]. ``skip``: zero-distance pairs give nothing.
+    ``scratch``: ``row_scratch()``.
+
+    The arrays are sliced and every loop runs from 0: with a loop index that LLVM cannot prove
+    non-negative, numba's negative-index wraparound turns every load into a scalar gather
+    (docs/theory_fast.md).
+    """
+    return _row(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, j0, j1, j1,
+                skip, pairwise, scratch, False)
+
+
+@njit(cache=True, fastmath=True, error_model="numpy")
+def row_near_f32(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, j0, jreg, j1,
+                 skip, pairwise, scratch):
+    """Gaussian-erf on sources j0..jreg, singular on jreg..j1 (the FMM near field's row of one
+    target: its regularised prefix, then the rest); as ``row_erf_f32``."""
+    return _row(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, j0, jreg, j1,
+                skip, pairwise, scratch, False)
+
+
+@njit(cache=True, fastmath=True, error_model="numpy")
+def row_singular_f32(xi, yi, zi, rx, ry, rz, rgx, rgy, rgz, j0, j1, scratch):
+    """Singular-kernel row (zero-distance pairs give nothing); as ``row_erf_f32``."""
+    return _row(xi, yi, zi, ZERO, ZERO, rx, ry, rz, rgx, rgy, rgz, rx, rx, rx, j0, j0, j1,
+                True, False, scratch, False)
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
 def row_erfcorr_f32(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, j0, j1,
-                    pairwise):
+                    pairwise, scratch):
     """Gaussian-erf minus singular kernel (``erf_dgh_f32``) over a row of pairs at ρ² >= 2
     (the correction lists of the FMM near field); cores and slicing as ``row_erf_f32``."""
-    a = (ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO)
-    rx, ry, rz, rgx, rgy, rgz = rx[j0:j1], ry[j0:j1], rz[j0:j1], rgx[j0:j1], rgy[j0:j1], rgz[j0:j1]
-    rs2, ri1, ri2 = rs2[j0:j1], ri1[j0:j1], ri2[j0:j1]
-    n = rx.shape[0]
-    if pairwise:
-        for j in range(n):
-            dx = xi - rx[j]
-            dy = yi - ry[j]
-            dz = zi - rz[j]
-            r2 = dx * dx + dy * dy + dz * dz
-            is2 = ONE / (ai + beta * rs2[j])
-            gg, hh = erf_dgh_f32(r2 * is2)
-            is3 = is2 * np.sqrt(is2)
-            a = add_terms(a, pair_terms(gg * is3, hh * is3 * is2, dx, dy, dz, rgx[j], rgy[j],
-                                        rgz[j]))
-    else:
-        for j in range(n):
-            dx = xi - rx[j]
-            dy = yi - ry[j]
-            dz = zi - rz[j]
-            r2 = dx * dx + dy * dy + dz * dz
-            is2 = ri2[j]
-            gg, hh = erf_dgh_f32(r2 * is2)
-            is3 = is2 * ri1[j]
-            a = add_terms(a, pair_terms(gg * is3, hh * is3 * is2, dx, dy, dz, rgx[j], rgy[j],
-                                        rgz[j]))
-    return a
+    return _row(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, j0, j1, j1,
+                False, pairwise, scratch, True)
 
 
 @njit(cache=True, inline="always", fastmath=True, error_model="numpy")

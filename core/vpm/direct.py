@@ -35,6 +35,7 @@ from vortexhub.core.vpm._single import (
     F32_KERNELS,
     F32_MIN_SIGMA,
     row_erf_f32,
+    row_scratch,
     row_singular_f32,
     row_u_f32,
 )
@@ -247,6 +248,7 @@ def _uj_f32(order, tx, tsig2, sx, gx, gy, gz, s2, i1, i2, erf, pairwise, skip, a
         k0 = b * F32_TARGET_BLOCK
         k1 = min(m, k0 + F32_TARGET_BLOCK)
         rx, ry, rz, cx, cy, cz = _block_offsets(order, tx, sx, k0, k1)
+        scratch = row_scratch()
         for k in range(k0, k1):
             i = order[k]
             xf = f32(tx[i, 0] - cx)
@@ -255,9 +257,9 @@ def _uj_f32(order, tx, tsig2, sx, gx, gy, gz, s2, i1, i2, erf, pairwise, skip, a
             if erf:
                 ai = f32(0.5 * tsig2[i]) if pairwise else f32(0.0)
                 r = row_erf_f32(xf, yf, zf, ai, beta, rx, ry, rz, gx, gy, gz, s2, i1, i2, 0, n,
-                                skip, pairwise)
+                                skip, pairwise, scratch)
             else:
-                r = row_singular_f32(xf, yf, zf, rx, ry, rz, gx, gy, gz, 0, n)
+                r = row_singular_f32(xf, yf, zf, rx, ry, rz, gx, gy, gz, 0, n, scratch)
             c = -_INV_4PI
             if not accumulate:
                 for a in range(3):

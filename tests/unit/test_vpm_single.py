@@ -102,8 +102,9 @@ def test_float32_row_is_vectorised(name):
     # a fresh, uncached compile: a function loaded from numba's disk cache has no assembly text
     row = njit(fastmath=True, error_model="numpy")(getattr(_single, name).py_func)
     x = np.zeros(64, F32)
+    last = (_single.row_scratch(),) if name == "row_erf_f32" else ()
     row(F32(0), F32(0), F32(0), F32(0), F32(0.5), x, x, x, x, x, x, x + 1, x + 1, x + 1, 0, 64,
-        True, False)
+        True, False, *last)
     asm = "\n".join(row.inspect_asm().values())
     packed = [ln for ln in asm.splitlines() if "vfmadd" in ln and "ps" in ln and "ymm" in ln]
     assert len(packed) > 20

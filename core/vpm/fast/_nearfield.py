@@ -25,9 +25,9 @@ from vortexhub.core.vpm._approx import _estrin16
 from vortexhub.core.vpm._single import (
     add_terms,
     pair_terms,
-    row_erf_f32,
     row_erfcorr_f32,
-    row_singular_f32,
+    row_near_f32,
+    row_scratch,
 )
 from vortexhub.core.vpm.fast._dealing import dealt, n_chunks
 from vortexhub.core.vpm.kernels import GAUSSIAN_ERF, SINGULAR, pair_qh
@@ -383,6 +383,7 @@ def _p2p_leaf_f32(a, kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, s
     cperm = cperm[:nc]
     crow = np.empty((9, cbend[nc - 1] if nc > 0 else 0), f32)
     _gather_row(cperm, cblk, bse, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, cx, cy, cz, crow)
+    scratch = row_scratch()
     for i in range(tstart[a], tstart[a] + tcount[a]):
         xi = tx[i, 0]
         yi = tx[i, 1]
@@ -392,20 +393,17 @@ def _p2p_leaf_f32(a, kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, s
         xf = f32(xi - cx)
         yf = f32(yi - cy)
         zf = f32(zi - cz)
-        if kernel_id == GAUSSIAN_ERF:
-            r = row_erf_f32(xf, yf, zf, f32(ai), f32(beta), rx, ry, rz, rgx, rgy, rgz, r2s,
-                            ri1, ri2, 0, nreg, skip_self, pairwise)
-        else:
-            r = row_singular_f32(xf, yf, zf, rx, ry, rz, rgx, rgy, rgz, 0, 0)
-        s = row_singular_f32(xf, yf, zf, rx, ry, rz, rgx, rgy, rgz, nreg, ns)
+        nreg = nreg if kernel_id == GAUSSIAN_ERF else 0
+        r = row_near_f32(xf, yf, zf, f32(ai), f32(beta), rx, ry, rz, rgx, rgy, rgz, r2s, ri1,
+                         ri2, 0, nreg, ns, skip_self, pairwise, scratch)
         ncr = _n_regularised(xi, yi, zi, ai, beta, kk2, ckey, cblk, cperm, cbend, bc, bs2)
         w = row_erfcorr_f32(xf, yf, zf, f32(ai), f32(beta), crow[0], crow[1], crow[2], crow[3],
-                            crow[4], crow[5], crow[6], crow[7], crow[8], 0, ncr, pairwise)
+                            crow[4], crow[5], crow[6], crow[7], crow[8], 0, ncr, pairwise,
+                            scratch)
         for c in range(3):
-            u[i, c] -= INV4PI * (np.float64(r[c]) + np.float64(s[c]) + np.float64(w[c]))
+            u[i, c] -= INV4PI * (np.float64(r[c]) + np.float64(w[c]))
         for c in range(9):
-            J[i, c] -= INV4PI * (np.float64(r[3 + c]) + np.float64(s[3 + c])
-                                 + np.float64(w[3 + c]))
+            J[i, c] -= INV4PI * (np.float64(r[3 + c]) + np.float64(w[3 + c]))
 
 
 @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
