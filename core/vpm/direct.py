@@ -29,7 +29,7 @@ block of 128 Morton-ordered targets; relative L2 error ~1e-6 against float64
 """
 
 import numpy as np
-from numba import njit, prange
+from numba import get_num_threads, njit, prange
 
 from vortexhub.core.vpm._single import (
     F32_KERNELS,
@@ -44,7 +44,19 @@ from vortexhub.core.vpm.inputs import checked
 from vortexhub.core.vpm.kernels import _INV_4PI, GAUSSIAN_ERF, SINGULAR, pair_q, pair_qh
 
 PRECISIONS = ("float64", "float32")
+#: most targets in one block of the float32 loops (its sources' offsets from the block centre
+#: are formed once per block)
 F32_TARGET_BLOCK = 128
+#: fewest targets in a block
+F32_MIN_TARGET_BLOCK = 16
+
+
+def target_block(m: int, n_threads: int) -> int:
+    """Targets per block of the float32 loops for ``m`` targets: ``F32_TARGET_BLOCK``, or fewer
+    (down to ``F32_MIN_TARGET_BLOCK``) so that every thread gets at least 8 blocks. The
+    lattice's 800 probes of the swept wing made 7 blocks of 128 for 2 threads (4 against 3)."""
+    size = (m + 8 * n_threads - 1) // (8 * n_threads)
+    return max(F32_MIN_TARGET_BLOCK, min(F32_TARGET_BLOCK, size))
 
 
 def _soa(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -211,16 +223,17 @@ def _block_offsets(order, tx, sx, k0, k1):
 
 
 @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
-def _u_f32(order, tx, tsig2, sx, gx, gy, gz, s2, i1, i2, erf, pairwise, accumulate, out_u):
+def _u_f32(order, tx, tsig2, sx, gx, gy, gz, s2, i1, i2, erf, pairwise, accumulate, size,
+           out_u):
     """float32 u only, in the target blocks of ``_uj_f32`` (``_single.row_u_f32``)."""
     m = order.shape[0]
     n = sx.shape[0]
-    nb = (m + F32_TARGET_BLOCK - 1) // F32_TARGET_BLOCK
+    nb = (m + size - 1) // size
     f32 = np.float32
     beta = f32(0.5)
     for b in prange(nb):
-        k0 = b * F32_TARGET_BLOCK
-        k1 = min(m, k0 + F32_TARGET_BLOCK)
+        k0 = b * size
+        k1 = min(m, k0 + size)
         rx, ry, rz, cx, cy, cz = _block_offsets(order, tx, sx, k0, k1)
         for k in range(k0, k1):
             i = order[k]
@@ -234,19 +247,19 @@ def _u_f32(order, tx, tsig2, sx, gx, gy, gz, s2, i1, i2, erf, pairwise, accumula
 
 @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
 def _uj_f32(order, tx, tsig2, sx, gx, gy, gz, s2, i1, i2, erf, pairwise, skip, accumulate,
-            out_u, out_J):
-    """float32 u + ∇u: targets in blocks of ``F32_TARGET_BLOCK`` consecutive ``order`` entries
+            size, out_u, out_J):
+    """float32 u + ∇u: targets in blocks (``target_block``) of consecutive ``order`` entries
     (Morton order, so a block is compact); per block the sources' offsets from the block's
     centre are formed in float64 and stored in float32, then every target of the block sums
     one float32 row over all sources (``vortexhub.core.vpm._single``)."""
     m = order.shape[0]
     n = sx.shape[0]
-    nb = (m + F32_TARGET_BLOCK - 1) // F32_TARGET_BLOCK
+    nb = (m + size - 1) // size
     f32 = np.float32
     beta = f32(0.5)
     for b in prange(nb):
-        k0 = b * F32_TARGET_BLOCK
-        k1 = min(m, k0 + F32_TARGET_BLOCK)
+        k0 = b * size
+        k1 = min(m, k0 + size)
         rx, ry, rz, cx, cy, cz = _block_offsets(order, tx, sx, k0, k1)
         scratch = row_scratch()
         for k in range(k0, k1):
@@ -355,7 +368,7 @@ def induced_velocity_gradient(targets_x, src_x, src_gamma, src_sigma, kernel_id,
         order, tx, ts2, sx, cols, erf, pairwise, out_u, out_J = _f32_inputs(
             targets_x, src_x, src_gamma, src_sigma, kernel_id, target_sigma, out_u, out_J, True)
         _uj_f32(order, tx, ts2, sx, *cols, erf, pairwise, bool(skip_self), bool(accumulate),
-                out_u, out_J)
+                target_block(tx.shape[0], get_num_threads()), out_u, out_J)
         return out_u, out_J
     t, tsig, src, kid, out_u, out_J = _prepare(targets_x, src_x, src_gamma, src_sigma,
                                                kernel_id, target_sigma, out_u, out_J, True)
@@ -381,7 +394,8 @@ def induced_velocity(targets_x, src_x, src_gamma, src_sigma, kernel_id, target_s
     if precision == "float32":
         order, tx, ts2, sx, cols, erf, pairwise, out_u, _ = _f32_inputs(
             targets_x, src_x, src_gamma, src_sigma, kernel_id, target_sigma, out_u, None, False)
-        _u_f32(order, tx, ts2, sx, *cols, erf, pairwise, bool(accumulate), out_u)
+        _u_f32(order, tx, ts2, sx, *cols, erf, pairwise, bool(accumulate),
+               target_block(tx.shape[0], get_num_threads()), out_u)
         return out_u
     t, tsig, src, kid, out_u, _ = _prepare(targets_x, src_x, src_gamma, src_sigma, kernel_id,
                                            target_sigma, out_u, None, False)
