@@ -21,6 +21,14 @@ Flop count per pair, counted from the code of ``direct._make_uj``/``_make_u`` an
 - float32 rows (``core/vpm/_single.py``): gaussian_erf u + ∇u 175 (row 63, kernel 112),
   singular 64.
 
+Since 2026-12-18 the u + ∇u loops run in two passes per chunk of sources (the kernel's q, h
+into a scratch, then the sums; ``core/vpm/_single.py``): the second pass forms d = x - y again
+(3 flops) and adds the q Γ terms into six sums of ∇u rather than three (6 flops), so the code
+executes 9 more flops per pair than the counts above (gaussian_erf float64 188). The rates use
+the counts above, the fewest that do the work; measured on a Zen 2 core at 20k the float64
+u + ∇u rose from 0.200 to 0.225 G pairs/s (37 -> 41 % of the peak), the float32 one from 0.27
+to 0.55.
+
 The polynomials (exp, erfcx, the small-ρ series) are evaluated by Estrin's scheme since
 2026-12-18 (``_approx._estrin16``, ``_single._estrin8``/``_estrin6``): x², x⁴, x⁸ and a chain
 four multiply-adds deep instead of Horner's up to 14, for 3 more flops per polynomial (2 for

@@ -34,10 +34,12 @@ from numba import get_num_threads, njit, prange
 from vortexhub.core.vpm._single import (
     F32_KERNELS,
     F32_MIN_SIGMA,
+    full_terms,
     row_erf_f32,
     row_scratch,
     row_singular_f32,
     row_u_f32,
+    sum_terms,
 )
 from vortexhub.core.vpm.fast._tree import morton_keys
 from vortexhub.core.vpm.inputs import checked
@@ -49,6 +51,9 @@ PRECISIONS = ("float64", "float32")
 F32_TARGET_BLOCK = 128
 #: fewest targets in a block
 F32_MIN_TARGET_BLOCK = 16
+#: targets per block of the float64 u + ∇u loop (one scratch each) and sources per chunk
+F64_TARGET_BLOCK = 16
+F64_CHUNK = 2048
 
 
 def target_block(m: int, n_threads: int) -> int:
@@ -73,85 +78,63 @@ def _prepare(targets_x, src_x, src_gamma, src_sigma, kernel_id, target_sigma, ou
 
 
 def _make_uj(kid, pairwise, mask_q):
-    """u + ∇u pair loop specialised (compile-time constants) for one kernel and core rule."""
+    """u + ∇u pair loop specialised (compile-time constants) for one kernel and core rule.
+
+    Targets in blocks of ``F64_TARGET_BLOCK``; per target the sources run in chunks of
+    ``F64_CHUNK``, each in two loops as the float32 rows do (``_single``): the kernel's (q, h)
+    into a scratch, then the 11 sums (``_single.sum_terms``). The fused loop's 14 accumulators
+    did not fit the 16 ymm registers with the kernel's temporaries."""
+
+    @njit(cache=True, inline="always", fastmath=True, error_model="numpy")
+    def qh_chunk(xi, yi, zi, si2, sx, sy, sz, sig2, isig, qa, ha):
+        for j in range(sx.shape[0]):
+            dx = xi - sx[j]
+            dy = yi - sy[j]
+            dz = zi - sz[j]
+            r2 = dx * dx + dy * dy + dz * dz
+            if pairwise:
+                s2 = 0.5 * (si2 + sig2[j])
+                q, h = pair_qh(kid, r2, s2, 1.0 / np.sqrt(s2))
+            else:
+                q, h = pair_qh(kid, r2, sig2[j], isig[j])
+            nz = r2 > 0.0
+            ha[j] = h if nz else 0.0
+            if mask_q:
+                q = q if nz else 0.0
+            qa[j] = q
 
     @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
     def uj(tx, ty, tz, tsig2, sx, sy, sz, gx, gy, gz, sig2, isig, accumulate, out_u, out_J):
         m = tx.shape[0]
         n = sx.shape[0]
-        for i in prange(m):
-            xi = tx[i]
-            yi = ty[i]
-            zi = tz[i]
-            si2 = tsig2[i] if pairwise else 0.0
-            ux = 0.0
-            uy = 0.0
-            uz = 0.0
-            ax = 0.0
-            ay = 0.0
-            az = 0.0
-            m00 = 0.0
-            m01 = 0.0
-            m02 = 0.0
-            m10 = 0.0
-            m11 = 0.0
-            m12 = 0.0
-            m20 = 0.0
-            m21 = 0.0
-            for j in range(n):
-                dx = xi - sx[j]
-                dy = yi - sy[j]
-                dz = zi - sz[j]
-                r2 = dx * dx + dy * dy + dz * dz
-                if pairwise:
-                    s2 = 0.5 * (si2 + sig2[j])
-                    q, h = pair_qh(kid, r2, s2, 1.0 / np.sqrt(s2))
-                else:
-                    q, h = pair_qh(kid, r2, sig2[j], isig[j])
-                nz = r2 > 0.0
-                h = h if nz else 0.0
-                if mask_q:
-                    q = q if nz else 0.0
-                cx = dy * gz[j] - dz * gy[j]
-                cy = dz * gx[j] - dx * gz[j]
-                cz = dx * gy[j] - dy * gx[j]
-                ux += q * cx
-                uy += q * cy
-                uz += q * cz
-                ax += q * gx[j]
-                ay += q * gy[j]
-                az += q * gz[j]
-                hx = h * cx
-                hy = h * cy
-                hz = h * cz
-                m00 += hx * dx
-                m01 += hx * dy
-                m02 += hx * dz
-                m10 += hy * dx
-                m11 += hy * dy
-                m12 += hy * dz
-                m20 += hz * dx
-                m21 += hz * dy
-            # (d × Γ) ⊥ d, so Σ h (d × Γ)_a d_a = 0: the trace gives m22 = -m00 - m11.
-            m22 = -m00 - m11
-            c = -_INV_4PI
-            if not accumulate:
+        nb = (m + F64_TARGET_BLOCK - 1) // F64_TARGET_BLOCK
+        for b in prange(nb):
+            scratch = np.empty((2, F64_CHUNK))
+            for i in range(b * F64_TARGET_BLOCK, min(m, (b + 1) * F64_TARGET_BLOCK)):
+                xi = tx[i]
+                yi = ty[i]
+                zi = tz[i]
+                si2 = tsig2[i] if pairwise else 0.0
+                acc = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+                for c0 in range(0, n, F64_CHUNK):
+                    c1 = min(c0 + F64_CHUNK, n)
+                    qa = scratch[0, :c1 - c0]
+                    ha = scratch[1, :c1 - c0]
+                    qh_chunk(xi, yi, zi, si2, sx[c0:c1], sy[c0:c1], sz[c0:c1], sig2[c0:c1],
+                             isig[c0:c1], qa, ha)
+                    acc = sum_terms(xi, yi, zi, sx[c0:c1], sy[c0:c1], sz[c0:c1], gx[c0:c1],
+                                    gy[c0:c1], gz[c0:c1], qa, ha, acc)
+                r = full_terms(acc)
+                c = -_INV_4PI
+                if not accumulate:
+                    for a in range(3):
+                        out_u[i, a] = 0.0
+                        for q in range(3):
+                            out_J[i, a, q] = 0.0
                 for a in range(3):
-                    out_u[i, a] = 0.0
-                    for b in range(3):
-                        out_J[i, a, b] = 0.0
-            out_u[i, 0] += c * ux
-            out_u[i, 1] += c * uy
-            out_u[i, 2] += c * uz
-            out_J[i, 0, 0] += c * m00
-            out_J[i, 0, 1] += c * (m01 + az)
-            out_J[i, 0, 2] += c * (m02 - ay)
-            out_J[i, 1, 0] += c * (m10 - az)
-            out_J[i, 1, 1] += c * m11
-            out_J[i, 1, 2] += c * (m12 + ax)
-            out_J[i, 2, 0] += c * (m20 + ay)
-            out_J[i, 2, 1] += c * (m21 - ax)
-            out_J[i, 2, 2] += c * m22
+                    out_u[i, a] += c * r[a]
+                    for q in range(3):
+                        out_J[i, a, q] += c * r[3 + 3 * a + q]
 
     return uj
 
