@@ -140,14 +140,20 @@ def _g_small(s):
 
 
 @njit(cache=True, inline="always", fastmath=True, error_model="numpy")
-def erf_gh_f32(rho2):
-    """(G, H) of the Gaussian-erf kernel at ρ² (float32, branch-free); see the module doc."""
+def erf_gh_tail_f32(rho2):
+    """(G, H) of the Gaussian-erf kernel for ρ² >= 2 only (float32, branch-free): the tail form
+    of ``erf_gh_f32`` without the series, for pairs known to lie at least √2 cores apart."""
     rho, inv_rho, e, w = _erf_tail_f32(rho2)
     g = ONE - w
     ir2 = inv_rho * inv_rho
     ir3 = ir2 * inv_rho
-    g3_big = g * ir3
-    h_big = (SQ2PI * rho2 * rho * e - THREE * g) * ir3 * ir2
+    return g * ir3, (SQ2PI * rho2 * rho * e - THREE * g) * ir3 * ir2
+
+
+@njit(cache=True, inline="always", fastmath=True, error_model="numpy")
+def erf_gh_f32(rho2):
+    """(G, H) of the Gaussian-erf kernel at ρ² (float32, branch-free); see the module doc."""
+    g3_big, h_big = erf_gh_tail_f32(rho2)
     s = (rho2 - G_MID) * INV_G_HALF
     g3 = _g_small(s)
     hs = _estrin8(s, H0, H1, H2, H3, H4, H5, H6, H7, H8)
@@ -280,9 +286,10 @@ _ZERO11 = (ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO)
 
 
 @njit(cache=True, inline="always", fastmath=True, error_model="numpy")
-def _qh_erf(xi, yi, zi, ai, beta, rx, ry, rz, rs2, ri1, ri2, skip, pairwise, qa, ha, corr):
-    """(q, h) of the Gaussian-erf kernel (``corr``: minus the singular one, ρ² >= 2) for the
-    pairs of one target with equal-length source slices, into ``qa``, ``ha``."""
+def _qh_erf(xi, yi, zi, ai, beta, rx, ry, rz, rs2, ri1, ri2, skip, pairwise, qa, ha, form):
+    """(q, h) of the Gaussian-erf kernel for the pairs of one target with equal-length source
+    slices, into ``qa``, ``ha``. ``form``: 0 any ρ, 1 ρ² >= 2 only (``erf_gh_tail_f32``), 2
+    minus the singular kernel, ρ² >= 2 (``erf_dgh_f32``)."""
     for j in range(rx.shape[0]):
         dx = xi - rx[j]
         dy = yi - ry[j]
@@ -294,7 +301,12 @@ def _qh_erf(xi, yi, zi, ai, beta, rx, ry, rz, rs2, ri1, ri2, skip, pairwise, qa,
         else:
             is2 = ri2[j]
             is3 = is2 * ri1[j]
-        gg, hh = erf_dgh_f32(r2 * is2) if corr else erf_gh_f32(r2 * is2)
+        if form == 2:
+            gg, hh = erf_dgh_f32(r2 * is2)
+        elif form == 1:
+            gg, hh = erf_gh_tail_f32(r2 * is2)
+        else:
+            gg, hh = erf_gh_f32(r2 * is2)
         q = gg * is3
         qa[j] = ZERO if (skip and r2 == ZERO) else q
         ha[j] = hh * is3 * is2
@@ -313,24 +325,38 @@ def _qh_singular(xi, yi, zi, rx, ry, rz, qa, ha):
 
 
 @njit(cache=True, inline="always", fastmath=True, error_model="numpy")
-def _row(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, j0, jreg, j1, skip,
-         pairwise, scratch, corr):
-    """Chunked row: the Gaussian-erf kernel (``corr``: minus the singular one) on sources
-    j0..jreg, the singular one on jreg..j1, one sum over both."""
+def _qh_erf_part(xi, yi, zi, ai, beta, rx, ry, rz, rs2, ri1, ri2, skip, pairwise, qa, ha, form,
+                 c0, c1):
+    """``_qh_erf`` on sources c0..c1 of a row, into the scratch slices ``qa``, ``ha``."""
+    if c1 <= c0:
+        return
+    if pairwise:
+        _qh_erf(xi, yi, zi, ai, beta, rx[c0:c1], ry[c0:c1], rz[c0:c1], rs2[c0:c1], ri1, ri2,
+                skip, True, qa, ha, form)
+    else:
+        _qh_erf(xi, yi, zi, ai, beta, rx[c0:c1], ry[c0:c1], rz[c0:c1], rs2, ri1[c0:c1],
+                ri2[c0:c1], skip, False, qa, ha, form)
+
+
+@njit(cache=True, inline="always", fastmath=True, error_model="numpy")
+def _row(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, j0, jtail, jreg, j1,
+         skip, pairwise, scratch, corr):
+    """Chunked row: the Gaussian-erf kernel on sources j0..jreg (``corr``: minus the singular
+    one), from ``jtail`` on in its form for ρ² >= 2, the singular kernel on jreg..j1; one sum
+    over all."""
     acc = _ZERO11
     for c0 in range(j0, j1, ROW_CHUNK):
         c1 = min(c0 + ROW_CHUNK, j1)
-        cr = max(c0, min(jreg, c1))
-        if cr > c0:
-            qa = scratch[0, :cr - c0]
-            ha = scratch[1, :cr - c0]
-            sx, sy, sz = rx[c0:cr], ry[c0:cr], rz[c0:cr]
-            if pairwise:
-                _qh_erf(xi, yi, zi, ai, beta, sx, sy, sz, rs2[c0:cr], ri1, ri2, skip, True, qa,
-                        ha, corr)
-            else:
-                _qh_erf(xi, yi, zi, ai, beta, sx, sy, sz, rs2, ri1[c0:cr], ri2[c0:cr], skip,
-                        False, qa, ha, corr)
+        ct = max(c0, min(jtail, c1))
+        cr = max(ct, min(jreg, c1))
+        if corr:
+            _qh_erf_part(xi, yi, zi, ai, beta, rx, ry, rz, rs2, ri1, ri2, skip, pairwise,
+                         scratch[0, :cr - c0], scratch[1, :cr - c0], 2, c0, cr)
+        else:
+            _qh_erf_part(xi, yi, zi, ai, beta, rx, ry, rz, rs2, ri1, ri2, skip, pairwise,
+                         scratch[0, :ct - c0], scratch[1, :ct - c0], 0, c0, ct)
+            _qh_erf_part(xi, yi, zi, ai, beta, rx, ry, rz, rs2, ri1, ri2, skip, pairwise,
+                         scratch[0, ct - c0:cr - c0], scratch[1, ct - c0:cr - c0], 1, ct, cr)
         if c1 > cr:
             _qh_singular(xi, yi, zi, rx[cr:c1], ry[cr:c1], rz[cr:c1], scratch[0, cr - c0:c1 - c0],
                          scratch[1, cr - c0:c1 - c0])
@@ -350,23 +376,24 @@ def row_erf_f32(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, 
     non-negative, numba's negative-index wraparound turns every load into a scalar gather
     (docs/theory_fast.md).
     """
-    return _row(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, j0, j1, j1,
+    return _row(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, j0, j1, j1, j1,
                 skip, pairwise, scratch, False)
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
-def row_near_f32(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, j0, jreg, j1,
-                 skip, pairwise, scratch):
-    """Gaussian-erf on sources j0..jreg, singular on jreg..j1 (the FMM near field's row of one
-    target: its regularised prefix, then the rest); as ``row_erf_f32``."""
-    return _row(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, j0, jreg, j1,
-                skip, pairwise, scratch, False)
+def row_near_f32(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, j0, jtail, jreg,
+                 j1, skip, pairwise, scratch):
+    """The FMM near field's row of one target: Gaussian-erf on sources j0..jreg (its
+    regularised prefix; from ``jtail`` on the sources lie at least √2 pair cores from it, and
+    the series is skipped), singular on jreg..j1; as ``row_erf_f32``."""
+    return _row(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, j0, jtail, jreg,
+                j1, skip, pairwise, scratch, False)
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
 def row_singular_f32(xi, yi, zi, rx, ry, rz, rgx, rgy, rgz, j0, j1, scratch):
     """Singular-kernel row (zero-distance pairs give nothing); as ``row_erf_f32``."""
-    return _row(xi, yi, zi, ZERO, ZERO, rx, ry, rz, rgx, rgy, rgz, rx, rx, rx, j0, j0, j1,
+    return _row(xi, yi, zi, ZERO, ZERO, rx, ry, rz, rgx, rgy, rgz, rx, rx, rx, j0, j0, j0, j1,
                 True, False, scratch, False)
 
 
@@ -375,7 +402,7 @@ def row_erfcorr_f32(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, r
                     pairwise, scratch):
     """Gaussian-erf minus singular kernel (``erf_dgh_f32``) over a row of pairs at ρ² >= 2
     (the correction lists of the FMM near field); cores and slicing as ``row_erf_f32``."""
-    return _row(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, j0, j1, j1,
+    return _row(xi, yi, zi, ai, beta, rx, ry, rz, rgx, rgy, rgz, rs2, ri1, ri2, j0, j1, j1, j1,
                 False, pairwise, scratch, True)
 
 

@@ -23,6 +23,7 @@ from numba import njit, prange
 
 from vortexhub.core.vpm._approx import _estrin16
 from vortexhub.core.vpm._single import (
+    RHO2_SERIES_MAX,
     add_terms,
     pair_terms,
     row_erfcorr_f32,
@@ -34,6 +35,8 @@ from vortexhub.core.vpm.kernels import GAUSSIAN_ERF, SINGULAR, pair_qh
 
 SQ2PI = sqrt(2.0 / pi)
 INV4PI = 1.0 / (4.0 * pi)
+# pairs at least this many cores apart take the float32 kernel's tail form only
+RHO_TAIL = sqrt(RHO2_SERIES_MAX)
 # series of G3 = g / rho^3 and H = (sqrt(2/pi) rho^3 E - 3 g) / rho^5 in rho^2 (rho < 1)
 _G3S = np.array([SQ2PI * (-0.5) ** k / (factorial(k) * (2 * k + 3)) for k in range(12)])
 _HS = np.array([SQ2PI * (-0.5) ** k * 2 * k / (factorial(k) * (2 * k + 3)) for k in range(1, 13)])
@@ -278,6 +281,25 @@ def _n_regularised(xi, yi, zi, ai, beta, kk2, key, blk, perm, bend, bc, bs2):
     return 0
 
 
+@njit(cache=True, inline="always")
+def _smallest_core(blk, amax, beta, bs2):
+    """Smallest pair core [m] a leaf's targets can have with the blocks ``blk``: the square
+    root of amax + beta bs2 (``p2p``'s core rule with the targets' largest alpha sigma^2)."""
+    smin = 1e300
+    for m in range(blk.shape[0]):
+        smin = min(smin, np.sqrt(amax + beta * bs2[blk[m]]))
+    return smin
+
+
+@njit(cache=True, inline="always")
+def _blocks_below(key, perm, kcut):
+    """How many of the blocks sorted by ``key[perm]`` have a key <= ``kcut``."""
+    n = 0
+    while n < perm.shape[0] and key[perm[n]] <= kcut:
+        n += 1
+    return n
+
+
 @njit(cache=True, inline="always", fastmath=True)
 def _copy_shifted(dst, src, c):
     """dst[t] = src[t] - c (cast to dst's dtype); loops from 0 over slices, so it vectorises."""
@@ -373,14 +395,14 @@ def _p2p_leaf_f32(a, kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, s
         dmax = max(dmax, np.sqrt((tx[i, 0] - cx) ** 2 + (tx[i, 1] - cy) ** 2
                                  + (tx[i, 2] - cz) ** 2))
         amax = max(amax, alpha * ts2[i])
-    smin = 1e300
-    for m in range(cblk.shape[0]):
-        smin = min(smin, np.sqrt(amax + beta * bs2[cblk[m]]))
-    kcut = (ksig + dmax / smin) * (1.0 + 1e-6)
-    nc = 0
-    while nc < cperm.shape[0] and ckey[cperm[nc]] <= kcut:
-        nc += 1
+    kcut = (ksig + dmax / _smallest_core(cblk, amax, beta, bs2)) * (1.0 + 1e-6)
+    nc = _blocks_below(ckey, cperm, kcut)
     cperm = cperm[:nc]
+    # and a target d_i from the centre is at least sqrt(2) pair cores from every source of a
+    # block with key >= sqrt(2) + d_i / sigma_min: from there on its row's kernel skips the
+    # small-rho series (``jtail``, found by bisection in the sorted keys)
+    skey = key[perm]
+    ismin = 1.0 / _smallest_core(blk, amax, beta, bs2)
     crow = np.empty((9, cbend[nc - 1] if nc > 0 else 0), f32)
     _gather_row(cperm, cblk, bse, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, cx, cy, cz, crow)
     scratch = row_scratch()
@@ -394,8 +416,11 @@ def _p2p_leaf_f32(a, kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, s
         yf = f32(yi - cy)
         zf = f32(zi - cz)
         nreg = nreg if kernel_id == GAUSSIAN_ERF else 0
+        di = np.sqrt((xi - cx) ** 2 + (yi - cy) ** 2 + (zi - cz) ** 2)
+        mt = np.searchsorted(skey, (RHO_TAIL + di * ismin) * (1.0 + 1e-6))
+        jtail = bend[mt - 1] if mt > 0 else 0
         r = row_near_f32(xf, yf, zf, f32(ai), f32(beta), rx, ry, rz, rgx, rgy, rgz, r2s, ri1,
-                         ri2, 0, nreg, ns, skip_self, pairwise, scratch)
+                         ri2, 0, min(jtail, nreg), nreg, ns, skip_self, pairwise, scratch)
         ncr = _n_regularised(xi, yi, zi, ai, beta, kk2, ckey, cblk, cperm, cbend, bc, bs2)
         w = row_erfcorr_f32(xf, yf, zf, f32(ai), f32(beta), crow[0], crow[1], crow[2], crow[3],
                             crow[4], crow[5], crow[6], crow[7], crow[8], 0, ncr, pairwise,
