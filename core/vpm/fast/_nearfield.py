@@ -267,9 +267,11 @@ def _leaf_row_order(a, kernel_id, alpha, beta, ts2, tstart, tcount, tcenter, sco
 
 
 @njit(cache=True, inline="always")
-def _n_regularised(xi, yi, zi, ai, beta, kk2, key, blk, perm, bend, bc, bs2):
-    """Length of the row prefix a target sums with the regularised kernel (see ``p2p``)."""
-    for m in range(perm.shape[0] - 1, -1, -1):
+def _n_regularised(xi, yi, zi, ai, beta, kk2, key, blk, perm, bend, bc, bs2, mstart):
+    """Length of the row prefix a target sums with the regularised kernel (see ``p2p``): the
+    end of the last of the first ``mstart`` sorted blocks that may hold a source within
+    k_sigma pair cores of it (the blocks after ``mstart`` are known to be out of reach)."""
+    for m in range(mstart - 1, -1, -1):
         pm = perm[m]
         if key[pm] > 1e299:
             continue
@@ -347,7 +349,8 @@ def _p2p_leaf(a, kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2,
         yi = tx[i, 1]
         zi = tx[i, 2]
         ai = alpha * ts2[i]
-        nreg = _n_regularised(xi, yi, zi, ai, beta, kk2, key, blk, perm, bend, bc, bs2)
+        nreg = _n_regularised(xi, yi, zi, ai, beta, kk2, key, blk, perm, bend, bc, bs2,
+                              perm.shape[0])
         if kernel_id == GAUSSIAN_ERF and alpha == 0.0:
             r = _row_erf_src(xi, yi, zi, rx, ry, rz, rgx, rgy, rgz, ri1, ri2, 0, nreg,
                              skip_self)
@@ -395,7 +398,8 @@ def _p2p_leaf_f32(a, kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, s
         dmax = max(dmax, np.sqrt((tx[i, 0] - cx) ** 2 + (tx[i, 1] - cy) ** 2
                                  + (tx[i, 2] - cz) ** 2))
         amax = max(amax, alpha * ts2[i])
-    kcut = (ksig + dmax / _smallest_core(cblk, amax, beta, bs2)) * (1.0 + 1e-6)
+    csmin = _smallest_core(cblk, amax, beta, bs2)
+    kcut = (ksig + dmax / csmin) * (1.0 + 1e-6)
     nc = _blocks_below(ckey, cperm, kcut)
     cperm = cperm[:nc]
     # and a target d_i from the centre is at least sqrt(2) pair cores from every source of a
@@ -403,6 +407,10 @@ def _p2p_leaf_f32(a, kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, s
     # small-rho series (``jtail``, found by bisection in the sorted keys)
     skey = key[perm]
     ismin = 1.0 / _smallest_core(blk, amax, beta, bs2)
+    # and no source of a block with key >= ksig + d_i / sigma_min is within ksig pair cores of
+    # that target: its prefix searches (``_n_regularised``) start below that block
+    sckey = ckey[cperm]
+    icsmin = 1.0 / csmin
     crow = np.empty((9, cbend[nc - 1] if nc > 0 else 0), f32)
     _gather_row(cperm, cblk, bse, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, cx, cy, cz, crow)
     scratch = row_scratch()
@@ -411,17 +419,19 @@ def _p2p_leaf_f32(a, kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, s
         yi = tx[i, 1]
         zi = tx[i, 2]
         ai = alpha * ts2[i]
-        nreg = _n_regularised(xi, yi, zi, ai, beta, kk2, key, blk, perm, bend, bc, bs2)
+        di = np.sqrt((xi - cx) ** 2 + (yi - cy) ** 2 + (zi - cz) ** 2)
+        ms = np.searchsorted(skey, (ksig + di * ismin) * (1.0 + 1e-6))
+        nreg = _n_regularised(xi, yi, zi, ai, beta, kk2, key, blk, perm, bend, bc, bs2, ms)
         xf = f32(xi - cx)
         yf = f32(yi - cy)
         zf = f32(zi - cz)
         nreg = nreg if kernel_id == GAUSSIAN_ERF else 0
-        di = np.sqrt((xi - cx) ** 2 + (yi - cy) ** 2 + (zi - cz) ** 2)
         mt = np.searchsorted(skey, (RHO_TAIL + di * ismin) * (1.0 + 1e-6))
         jtail = bend[mt - 1] if mt > 0 else 0
         r = row_near_f32(xf, yf, zf, f32(ai), f32(beta), rx, ry, rz, rgx, rgy, rgz, r2s, ri1,
                          ri2, 0, min(jtail, nreg), nreg, ns, skip_self, pairwise, scratch)
-        ncr = _n_regularised(xi, yi, zi, ai, beta, kk2, ckey, cblk, cperm, cbend, bc, bs2)
+        ms = np.searchsorted(sckey, (ksig + di * icsmin) * (1.0 + 1e-6))
+        ncr = _n_regularised(xi, yi, zi, ai, beta, kk2, ckey, cblk, cperm, cbend, bc, bs2, ms)
         w = row_erfcorr_f32(xf, yf, zf, f32(ai), f32(beta), crow[0], crow[1], crow[2], crow[3],
                             crow[4], crow[5], crow[6], crow[7], crow[8], 0, ncr, pairwise,
                             scratch)
