@@ -460,7 +460,10 @@ def p2p(kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, alpha, b
     their sources copied in that order into a structure-of-arrays scratch row (once per leaf,
     used by all its targets). For a target, the blocks that may hold a source within ``ksig``
     pair cores then form (nearly) a prefix of the row: the row is summed with the regularised
-    kernel up to the last such block and with the singular one after it. Two long unit-stride
+    kernel up to the last such block and with the singular one after it (the float32 rows: from
+    the first block at least sqrt(2) pair cores from the target on, in the kernel's tail form
+    without the small-rho series; both ends found from bisections in the sorted keys, see
+    ``_p2p_leaf_f32``). Two long unit-stride
     rows per target vectorise fully, where many short runs spent most of their time in scalar
     remainders and the 12 horizontal reductions. Leaves marked singular by the traversal
     (``-b - 1``) go to the end of the row. Leaves are dealt to the threads in strided runs
