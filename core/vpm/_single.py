@@ -203,8 +203,9 @@ def singular_qh_f32(r2):
 # loop kept the 12 accumulators, the 3 target coordinates and the kernel's temporaries live at
 # once, more than the 16 ymm registers of AVX2, and spilled: measured on one Zen 2 core, a
 # 2322-source row of which 1871 regularised took 9.26 µs fused and 7.69 µs split (4.4 -> 3.5
-# ns per regularised pair, the singular row 1.9 -> 1.5 ns). The chunk's sources and scratch
-# stay in L1.
+# ns per regularised pair, the singular row 1.9 -> 1.5 ns). A chunk's sources and scratch
+# (160 KB at 4096) stay in L2; chunks of 256 were slower in the near field (loop set-up and
+# scalar remainders per chunk), 1024 and 4096 the same.
 
 #: sources per chunk of a row (a multiple of the 8 float32 lanes)
 ROW_CHUNK = 4096
