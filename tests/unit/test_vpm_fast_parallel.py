@@ -16,7 +16,7 @@ from vortexhub.core.vpm.fast._dealing import RUN, dealt, n_chunks
 from vortexhub.core.vpm.fast._expansion import m2l, m2l_f32, upward
 from vortexhub.core.vpm.fast._multiindex import tables
 from vortexhub.core.vpm.fast._traverse import THREADED_MIN_CELLS, dual_traverse, traverse_from
-from vortexhub.core.vpm.fast._tree import Octree
+from vortexhub.core.vpm.fast._tree import SIGMA_CLASS_RATIO, Octree, _class_order
 from vortexhub.core.vpm.fast.clouds import wake_cloud
 from vortexhub.core.vpm.fast.fmm import far_precision
 
@@ -38,6 +38,19 @@ def test_threaded_traversal_gives_the_serial_lists():
         out = dual_traverse(*args, threads=threads)
         for a, b in zip(out, serial, strict=True):
             assert np.array_equal(a, b)
+
+
+def test_leaf_class_order_is_the_global_lexsort():
+    # reference: one np.lexsort over all points by (leaf, core-size class, position), the rule
+    # the parallel per-leaf stable sort replaces; exact equality of the permutations
+    x, _, s = wake_cloud(20_000, seed=5)
+    tree = Octree(x, s, 40)
+    cls = np.floor(np.log(tree.sigma) / np.log(SIGMA_CLASS_RATIO))
+    lv = tree.leaves[np.argsort(tree.start[tree.leaves], kind="stable")]
+    leaf_of = np.repeat(np.arange(lv.size), tree.count[lv])
+    ref = np.lexsort((np.arange(cls.size), cls, leaf_of))
+    assert np.unique(cls).size > 2  # several classes, so the order is not trivial
+    assert np.array_equal(_class_order(tree.start, tree.count, tree.leaves, cls), ref)
 
 
 @pytest.mark.parametrize("n", [0, 1, RUN - 1, RUN, 5 * RUN + 3, 3000 * RUN + 1])

@@ -168,6 +168,39 @@ def cell_geometry(x, sigma, start, count, child0, nchild):
     return center, radius, smax
 
 
+@njit(cache=True, parallel=True)
+def _sorted_points(keys, x, sigma, order):
+    """``keys`` (int64), ``x`` (n, 3) and ``sigma`` in the sorted ``order``, gathered in
+    parallel (the numpy fancy indexing took 0.09 s at 1M)."""
+    n = order.shape[0]
+    ks = np.empty(n, np.int64)
+    xs = np.empty((n, 3))
+    ss = np.empty(n)
+    for i in prange(n):
+        k = order[i]
+        ks[i] = keys[k]
+        xs[i, 0] = x[k, 0]
+        xs[i, 1] = x[k, 1]
+        xs[i, 2] = x[k, 2]
+        ss[i] = sigma[k]
+    return ks, xs, ss
+
+
+@njit(cache=True, parallel=True)
+def _class_order(start, count, leaves, cls):
+    """Permutation of the sorted points that orders those of every leaf by ``cls``, stably
+    (the leaves' point ranges tile the points). A stable sort per leaf, in parallel: one
+    ``np.lexsort`` over all points (leaf, class, index) took 0.2 s at 1M."""
+    perm = np.arange(cls.shape[0])
+    for li in prange(leaves.shape[0]):
+        s = start[leaves[li]]
+        e = s + count[leaves[li]]
+        o = np.argsort(cls[s:e], kind="mergesort")
+        for k in range(e - s):
+            perm[s + k] = s + o[k]
+    return perm
+
+
 class Octree:
     """An octree over ``x`` (n, 3) with core sizes ``sigma`` (n,), points sorted by Morton key.
 
@@ -185,9 +218,9 @@ class Octree:
     def __init__(self, x, sigma, leaf_size, sigma_classes=False):
         keys = morton_keys(x)
         self.order = np.argsort(keys, kind="stable")
-        ks = keys[self.order]
-        self.x = np.ascontiguousarray(x[self.order])
-        self.sigma = np.ascontiguousarray(sigma[self.order])
+        ks, self.x, self.sigma = _sorted_points(keys, np.ascontiguousarray(x, dtype=np.float64),
+                                                np.ascontiguousarray(sigma, dtype=np.float64),
+                                                self.order)
         (self.start, self.count, self.level, self.child0, self.nchild,
          self.parent) = build_cells(ks, leaf_size)
         self.center, self.radius, self.smax = cell_geometry(
@@ -202,13 +235,9 @@ class Octree:
 
     def _sort_leaves_by_sigma(self):
         """Order the points of every leaf by core-size class (stable: Morton within a class)."""
-        lv = self.leaves[np.argsort(self.start[self.leaves], kind="stable")]
-        leaf_of = np.repeat(np.arange(lv.size), self.count[lv])
         cls = np.floor(np.log(self.sigma) / np.log(SIGMA_CLASS_RATIO))
-        perm = np.lexsort((np.arange(self.sigma.size), cls, leaf_of))
-        self.order = self.order[perm]
-        self.x = np.ascontiguousarray(self.x[perm])
-        self.sigma = np.ascontiguousarray(self.sigma[perm])
+        perm = _class_order(self.start, self.count, self.leaves, cls)
+        self.order, self.x, self.sigma = _sorted_points(self.order, self.x, self.sigma, perm)
 
     @property
     def n_cells(self):
