@@ -77,6 +77,22 @@ def _prepare(targets_x, src_x, src_gamma, src_sigma, kernel_id, target_sigma, ou
     return _soa(tx), np.zeros(0) if tsig is None else tsig, src, kid, out_u, out_J
 
 
+@njit(cache=True, inline="always")
+def _store_uj(out_u, out_J, i, r, accumulate):
+    """Target i's u and ∇u from a row's 12 sums ``r`` (u, ∇u row-major; any float dtype),
+    times -1/4π, into (or, with ``accumulate``, added to) the float64 outputs."""
+    c = -_INV_4PI
+    if not accumulate:
+        for a in range(3):
+            out_u[i, a] = 0.0
+            for q in range(3):
+                out_J[i, a, q] = 0.0
+    for a in range(3):
+        out_u[i, a] += c * np.float64(r[a])
+        for q in range(3):
+            out_J[i, a, q] += c * np.float64(r[3 + 3 * a + q])
+
+
 def _make_uj(kid, pairwise, mask_q):
     """u + ∇u pair loop specialised (compile-time constants) for one kernel and core rule.
 
@@ -124,17 +140,7 @@ def _make_uj(kid, pairwise, mask_q):
                              isig[c0:c1], qa, ha)
                     acc = sum_terms(xi, yi, zi, sx[c0:c1], sy[c0:c1], sz[c0:c1], gx[c0:c1],
                                     gy[c0:c1], gz[c0:c1], qa, ha, acc)
-                r = full_terms(acc)
-                c = -_INV_4PI
-                if not accumulate:
-                    for a in range(3):
-                        out_u[i, a] = 0.0
-                        for q in range(3):
-                            out_J[i, a, q] = 0.0
-                for a in range(3):
-                    out_u[i, a] += c * r[a]
-                    for q in range(3):
-                        out_J[i, a, q] += c * r[3 + 3 * a + q]
+                _store_uj(out_u, out_J, i, full_terms(acc), accumulate)
 
     return uj
 
@@ -256,16 +262,7 @@ def _uj_f32(order, tx, tsig2, sx, gx, gy, gz, s2, i1, i2, erf, pairwise, skip, a
                                 skip, pairwise, scratch)
             else:
                 r = row_singular_f32(xf, yf, zf, rx, ry, rz, gx, gy, gz, 0, n, scratch)
-            c = -_INV_4PI
-            if not accumulate:
-                for a in range(3):
-                    out_u[i, a] = 0.0
-                    for q in range(3):
-                        out_J[i, a, q] = 0.0
-            for a in range(3):
-                out_u[i, a] += c * np.float64(r[a])
-                for q in range(3):
-                    out_J[i, a, q] += c * np.float64(r[3 + 3 * a + q])
+            _store_uj(out_u, out_J, i, r, accumulate)
 
 
 def _f32_sources(src_x, src_gamma, src_sigma, kid, target_sigma):

@@ -37,6 +37,8 @@ SQ2PI = sqrt(2.0 / pi)
 INV4PI = 1.0 / (4.0 * pi)
 # pairs at least this many cores apart take the float32 kernel's tail form only
 RHO_TAIL = sqrt(RHO2_SERIES_MAX)
+# the key bounds of the float32 leaf's bisections, widened against the rounding of the keys
+_KEY_MARGIN = 1.0 + 1e-6
 # series of G3 = g / rho^3 and H = (sqrt(2/pi) rho^3 E - 3 g) / rho^5 in rho^2 (rho < 1)
 _G3S = np.array([SQ2PI * (-0.5) ** k / (factorial(k) * (2 * k + 3)) for k in range(12)])
 _HS = np.array([SQ2PI * (-0.5) ** k * 2 * k / (factorial(k) * (2 * k + 3)) for k in range(1, 13)])
@@ -293,15 +295,6 @@ def _smallest_core(blk, amax, beta, bs2):
     return smin
 
 
-@njit(cache=True, inline="always")
-def _blocks_below(key, perm, kcut):
-    """How many of the blocks sorted by ``key[perm]`` have a key <= ``kcut``."""
-    n = 0
-    while n < perm.shape[0] and key[perm[n]] <= kcut:
-        n += 1
-    return n
-
-
 @njit(cache=True, inline="always", fastmath=True)
 def _copy_shifted(dst, src, c):
     """dst[t] = src[t] - c (cast to dst's dtype); loops from 0 over slices, so it vectorises."""
@@ -399,9 +392,10 @@ def _p2p_leaf_f32(a, kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, s
                                  + (tx[i, 2] - cz) ** 2))
         amax = max(amax, alpha * ts2[i])
     csmin = _smallest_core(cblk, amax, beta, bs2)
-    kcut = (ksig + dmax / csmin) * (1.0 + 1e-6)
-    nc = _blocks_below(ckey, cperm, kcut)
+    sckey = ckey[cperm]
+    nc = np.searchsorted(sckey, (ksig + dmax / csmin) * _KEY_MARGIN, side="right")
     cperm = cperm[:nc]
+    sckey = sckey[:nc]
     # and a target d_i from the centre is at least sqrt(2) pair cores from every source of a
     # block with key >= sqrt(2) + d_i / sigma_min: from there on its row's kernel skips the
     # small-rho series (``jtail``, found by bisection in the sorted keys)
@@ -409,7 +403,6 @@ def _p2p_leaf_f32(a, kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, s
     ismin = 1.0 / _smallest_core(blk, amax, beta, bs2)
     # and no source of a block with key >= ksig + d_i / sigma_min is within ksig pair cores of
     # that target: its prefix searches (``_n_regularised``) start below that block
-    sckey = ckey[cperm]
     icsmin = 1.0 / csmin
     crow = np.empty((9, cbend[nc - 1] if nc > 0 else 0), f32)
     _gather_row(cperm, cblk, bse, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, sis2, cx, cy, cz, crow)
@@ -420,17 +413,17 @@ def _p2p_leaf_f32(a, kernel_id, tx, ts2, sx, sy, sz, sgx, sgy, sgz, ss2, sis1, s
         zi = tx[i, 2]
         ai = alpha * ts2[i]
         di = np.sqrt((xi - cx) ** 2 + (yi - cy) ** 2 + (zi - cz) ** 2)
-        ms = np.searchsorted(skey, (ksig + di * ismin) * (1.0 + 1e-6))
+        ms = np.searchsorted(skey, (ksig + di * ismin) * _KEY_MARGIN)
         nreg = _n_regularised(xi, yi, zi, ai, beta, kk2, key, blk, perm, bend, bc, bs2, ms)
         xf = f32(xi - cx)
         yf = f32(yi - cy)
         zf = f32(zi - cz)
         nreg = nreg if kernel_id == GAUSSIAN_ERF else 0
-        mt = np.searchsorted(skey, (RHO_TAIL + di * ismin) * (1.0 + 1e-6))
+        mt = np.searchsorted(skey, (RHO_TAIL + di * ismin) * _KEY_MARGIN)
         jtail = bend[mt - 1] if mt > 0 else 0
         r = row_near_f32(xf, yf, zf, f32(ai), f32(beta), rx, ry, rz, rgx, rgy, rgz, r2s, ri1,
                          ri2, 0, min(jtail, nreg), nreg, ns, skip_self, pairwise, scratch)
-        ms = np.searchsorted(sckey, (ksig + di * icsmin) * (1.0 + 1e-6))
+        ms = np.searchsorted(sckey, (ksig + di * icsmin) * _KEY_MARGIN)
         ncr = _n_regularised(xi, yi, zi, ai, beta, kk2, ckey, cblk, cperm, cbend, bc, bs2, ms)
         w = row_erfcorr_f32(xf, yf, zf, f32(ai), f32(beta), crow[0], crow[1], crow[2], crow[3],
                             crow[4], crow[5], crow[6], crow[7], crow[8], 0, ncr, pairwise,
