@@ -84,15 +84,20 @@ def rigid_lattice(mesh, length: float = 1000 * B) -> tuple[float, float, np.ndar
     return -F[2] / (q * mesh.area), -F[0] / (q * mesh.area), 2 * g / (V * mesh.chord_strip)
 
 
-def trefftz_e(gamma: np.ndarray, y_nodes: np.ndarray, n_gauss: int = 8) -> float:
+def trefftz_e(gamma: np.ndarray, y_nodes: np.ndarray) -> float:
     """Span efficiency of the loading ``gamma`` in the Trefftz plane (planar wake).
 
     Γ(y) is taken piecewise linear through the strip centres and zero at the tips, so the
-    trailing vorticity is a sheet of piecewise constant strength ``dΓ/dy``; its downwash is
-    ``w(y) = Σ_k (dΓ/dy)_k / (2π) ln|(y - a_k)/(y - b_k)|`` over the pieces [a_k, b_k], and
-    ``e = L² / (π q b² D_i) = 4 (∫Γ dy)² / (π b² ∫Γ w dy)``: Munk's bound e <= 1 holds for
-    it (an elliptic Γ sampled at 40 uniform strips gives 0.995, at 160 0.998). Unlike the
-    near-field Kutta–Joukowski drag it depends on the loading only, not on how well the
+    trailing vorticity is a sheet of piecewise constant strength ``s_k = dΓ/dy`` on the pieces
+    [a_k, b_k]; its downwash is ``w(y) = Σ_k s_k / (2π) ln|(y - a_k)/(y - b_k)|`` and
+    ``e = L² / (π q b² D_i) = 4 (∫Γ dy)² / (π b² ∫Γ w dy)``. Both integrals are exact: ∫Γ dy
+    by the trapezoid rule, and, by parts (Γ = 0 at the tips),
+    ``∫Γ w dy = -(1/2π) Σ_k Σ_m s_k s_m ∫_k ∫_m ln|y - η| dη dy``, whose rectangle integrals
+    are ``G(b_k - a_m) - G(a_k - a_m) - G(b_k - b_m) + G(a_k - b_m)`` with
+    ``G(u) = u²/2 ln|u| - 3u²/4`` (G'' = ln|u|). So Munk's bound e <= 1 holds to round-off (an
+    elliptic Γ sampled at 40 uniform strips gives 0.995, at 160 0.998; a Gauss rule on the
+    log-singular integrand had put cosine-spaced elliptic loadings at 1.00004-1.00008). Unlike
+    the near-field Kutta–Joukowski drag it depends on the loading only, not on how well the
     downwash at the lifting line is resolved. ``gamma`` in any unit (it cancels).
     """
     y = np.asarray(y_nodes, dtype=float)
@@ -100,15 +105,17 @@ def trefftz_e(gamma: np.ndarray, y_nodes: np.ndarray, n_gauss: int = 8) -> float
     gs = np.r_[0.0, np.asarray(gamma, dtype=float), 0.0]
     a, b = ys[:-1], ys[1:]
     slope = np.diff(gs) / (b - a)
-    x, wq = np.polynomial.legendre.leggauss(n_gauss)
-    pts = (0.5 * (b - a)[:, None] * (x[None, :] + 1) + a[:, None]).ravel()
-    wts = (0.5 * (b - a)[:, None] * wq[None, :]).ravel()
-    g_pts = np.interp(pts, ys, gs)
-    w = np.sum(slope[None, :] / (2 * np.pi)
-               * np.log(np.abs((pts[:, None] - a[None, :]) / (pts[:, None] - b[None, :]))),
-               axis=1)
+
+    def big_g(u):
+        au = np.abs(u)
+        return 0.5 * u * u * np.log(np.where(au > 0.0, au, 1.0)) - 0.75 * u * u
+
+    rect = (big_g(b[:, None] - a[None, :]) - big_g(a[:, None] - a[None, :])
+            - big_g(b[:, None] - b[None, :]) + big_g(a[:, None] - b[None, :]))
+    gamma_w = -(slope @ rect @ slope) / (2 * np.pi)
+    lift = np.sum(0.5 * (gs[1:] + gs[:-1]) * (b - a))
     span = y[-1] - y[0]
-    return float(4 * np.sum(g_pts * wts) ** 2 / (np.pi * span * span * np.sum(g_pts * w * wts)))
+    return float(4 * lift ** 2 / (np.pi * span * span * gamma_w))
 
 
 def run_case(case: str, mode: str, n: int, spacing: str | None, spans: float,

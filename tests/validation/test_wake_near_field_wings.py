@@ -11,16 +11,19 @@ References
   tip strips (measured with the default: CL +0.05 % to +0.8 %, shape within 0.6 %, on uniform
   and cosine spacing).
 - Span efficiency in the Trefftz plane (``wing_near_field.trefftz_e``: the loading's own
-  induced drag, a planar wake), where Munk's e <= 1 applies: the issue's 0.97 <= e <= 1.00 for
-  the elliptic wings (measured 0.995-1.000), e <= 1 for the rectangular wing (0.956). The
+  induced drag, a planar wake, integrated exactly), where Munk's e <= 1 applies: the issue's
+  0.97 <= e <= 1.00 for the elliptic wings, e <= 1 for the rectangular wing. The
   near-field Kutta–Joukowski e is not the issue's measure: it converges as 1/n and with the
   wake's length (the rigid lattice's own is 1.02-1.05 on these meshes), and it is asserted
   against that lattice's (legs as long as the particle wake) within 0.02.
-- ``mode: off`` is the fault as filed (e 1.56 at AR 8 on uniform spacing); the default needs
-  no setting for either spacing (no per-case tuning).
-- Tapered wing (taper 0.3): the chord rule's tip strip cl/CL converges towards the lattice's
-  0.703 as the chord fraction f_c halves (0.5, 0.25, 0.125), and the default gives it within
-  0.01.
+- ``mode: off`` is the fault as filed (e 1.56 at AR 8 on uniform spacing then; 1.29 since the
+  shed vortex sits a quarter step behind the trailing edge); the default needs no setting for
+  either spacing (no per-case tuning).
+- Tapered wing (taper 0.3): the chord rule's tip strip cl/CL converges as its chord fraction
+  f_c halves (0.5, 0.25, 0.125, 0.0625: 0.7075, 0.7026, 0.7014, 0.7015, each change smaller
+  than the one before), to within 0.01 of the rigid lattice's 0.7027 (the free wake's limit
+  is not the rigid wake's: 0.0012 apart), and the default (filaments, 0.7014) sits within
+  0.002 of the finest core.
 """
 
 import pytest
@@ -39,7 +42,9 @@ def test_elliptic_wing_with_the_default_near_field(case, spacing):
     assert abs(on["e"] - on["e_lat_L"]) < 0.02
     if spacing == "uniform":
         off = run_case(case, "off", 40, spacing, 2.0, {})
-        assert off["e"] > 1.5 and off["dCL_lat"] > 0.10  # the fault as filed in issue 13
+        # the fault as filed in issue 13 (e 1.56 at AR 8 then; since the shed vortex sits a
+        # quarter step behind the trailing edge, wake.te_offset, 1.29 and 1.28, CL +8 % / +21 %)
+        assert off["e"] > 1.2 and off["dCL_lat"] > 0.05
         assert off["e_T"] < on["e_T"]
 
 
@@ -53,12 +58,10 @@ def test_rectangular_wing_with_the_default_near_field():
 def test_tapered_tip_loading():
     on = run_case("taper", "filaments", 40, "uniform", 2.0, {})
     assert abs(on["tip"] - on["tip_lat"]) < 0.01
-    tips, ref = [], None
-    for fc in (0.5, 0.25, 0.125):
-        r = run_case("taper", "chord", 40, "uniform", 2.0,
-                     {"chord_fraction": fc, "max_per_step": 64})
-        tips.append(r["tip"])
-        ref = r["tip_lat"]
-    gaps = [abs(t - ref) for t in tips]
-    assert gaps[0] > gaps[1] > gaps[2]
-    assert gaps[2] < 0.01
+    tips = [run_case("taper", "chord", 40, "uniform", 2.0,
+                     {"chord_fraction": fc, "max_per_step": 64})["tip"]
+            for fc in (0.5, 0.25, 0.125, 0.0625)]
+    steps = [abs(b - a) for a, b in zip(tips, tips[1:], strict=False)]
+    assert steps[0] > steps[1] > steps[2]  # converging as the cores shrink
+    assert abs(tips[-1] - on["tip_lat"]) < 0.01
+    assert abs(on["tip"] - tips[-1]) < 0.002  # the default at the small-core limit
