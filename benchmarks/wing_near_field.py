@@ -95,8 +95,9 @@ def trefftz_e(gamma: np.ndarray, y_nodes: np.ndarray) -> float:
     ``∫Γ w dy = -(1/2π) Σ_k Σ_m s_k s_m ∫_k ∫_m ln|y - η| dη dy``, whose rectangle integrals
     are ``G(b_k - a_m) - G(a_k - a_m) - G(b_k - b_m) + G(a_k - b_m)`` with
     ``G(u) = u²/2 ln|u| - 3u²/4`` (G'' = ln|u|). So Munk's bound e <= 1 holds to round-off (an
-    elliptic Γ sampled at 40 uniform strips gives 0.995, at 160 0.998; a Gauss rule on the
-    log-singular integrand had put cosine-spaced elliptic loadings at 1.00004-1.00008). Unlike
+    elliptic Γ sampled at 40 uniform strips gives 0.9941, at 160 0.9985; an 8-point Gauss rule
+    per piece on the log-singular integrand had given 0.995 and 0.998, and put cosine-spaced
+    elliptic loadings at 1.00004-1.00008). Unlike
     the near-field Kutta–Joukowski drag it depends on the loading only, not on how well the
     downwash at the lifting line is resolved. ``gamma`` in any unit (it cancels).
     """
