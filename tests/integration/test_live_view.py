@@ -58,11 +58,14 @@ class Client:
         while b"\r\n\r\n" not in head:
             head += self.sock.recv(1)
         assert head.startswith(b"HTTP/1.1 101"), head
-        self.sock.settimeout(5)
+        self.deadline = deadline
 
     def _read(self, n: int) -> bytes:
         out = b""
         while len(out) < n:
+            # bounded by the test's deadline, not per frame: a run's first steps can take
+            # several seconds on a loaded 2-core machine (a fixed 5 s timed out in CI once)
+            self.sock.settimeout(max(self.deadline - time.monotonic(), 0.1))
             chunk = self.sock.recv(n - len(out))
             if not chunk:
                 raise ConnectionError("closed")
