@@ -128,8 +128,6 @@ def run_case(case: str, mode: str, n: int, spacing: str | None, spans: float,
     c_root = float(np.max(mesh.chord_strip))
     dt = 0.25 * c_root / V
     steps = int(np.ceil(spans * B / (V * dt)))
-    cfg = engine_cfg(surf, wake)
-    eng = AeroEngine("aero", cfg)
     mon = AeroMonitor("monitor", {"plots": False, "csv": False})
     t0 = time.perf_counter()
     report = Bus([eng, mon], to_ns(dt), steps).run()
